@@ -1,0 +1,72 @@
+// The data commands behind `npm run sim`, `npm run cli` and `npm run build`. They build what
+// they need first, quietly: stdout carries only the command's data, so it can be piped.
+import { spawn } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { root, web, run, ensureNpm, ensureRust, buildFirmwareHost, SetupError } from './setup.mjs';
+
+/** Runs a setup step with its progress lines shown only when it did work or failed. */
+function quietly(step) {
+  const write = process.stderr.write.bind(process.stderr);
+  let said = '';
+  process.stderr.write = (chunk, ...rest) => {
+    said += chunk;
+    return true;
+  };
+  try {
+    step();
+  } catch (err) {
+    process.stderr.write = write;
+    write(said);
+    throw err;
+  }
+  process.stderr.write = write;
+  const worked = said.split('\n').filter((l) => l && !/up to date|: present|: built/.test(l));
+  if (worked.length > 0) write(said);
+}
+
+function ensureWasm() {
+  if (!existsSync(join(web, 'node_modules', '.bin', 'tsx'))) ensureNpm();
+  if (!existsSync(join(web, 'src', 'gyro', 'wasm', 'pitatto_core_bg.wasm'))) ensureRust();
+  const r = run('node', [join(web, 'tools', 'build-wasm.mjs')], { capture: true });
+  if (r.status !== 0) {
+    process.stderr.write(r.stdout + r.stderr);
+    throw new SetupError('the core-wasm build failed');
+  }
+  if (!/up to date/.test(r.stderr + r.stdout)) process.stderr.write(r.stderr);
+}
+
+const commands = {
+  sim: {
+    setup: () => quietly(buildFirmwareHost),
+    exec: [join(root, 'firmware', 'build', 'pitatto-sim')],
+  },
+  cli: {
+    setup: () => quietly(ensureWasm),
+    // tsx by absolute URL: the user's working directory need not see web/node_modules
+    exec: ['node', '--import', pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href, join(web, 'cli', 'main.ts')],
+  },
+  build: {
+    setup: () => quietly(ensureWasm),
+    exec: [join(web, 'node_modules', '.bin', 'vite'), 'build', web],
+  },
+};
+
+const [name, ...args] = process.argv.slice(2);
+const command = commands[name];
+if (!command) {
+  process.stderr.write(`pitatto: unknown command '${name ?? ''}' (known: ${Object.keys(commands).join(', ')})\n`);
+  process.exit(2);
+}
+try {
+  command.setup();
+} catch (err) {
+  if (!(err instanceof SetupError)) throw err;
+  process.stderr.write(`pitatto: ${name}: ${err.message}\n`);
+  process.exit(1);
+}
+const [cmd, ...fixed] = command.exec;
+// The caller's working directory stays the child's, so relative file arguments mean what the user typed.
+const child = spawn(cmd, [...fixed, ...args], { stdio: 'inherit', cwd: process.env.INIT_CWD ?? process.cwd() });
+child.on('exit', (code, signal) => process.exit(signal ? 1 : code ?? 0));
