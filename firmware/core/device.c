@@ -1,0 +1,194 @@
+/* Per-sample device glue: rest + bias + tracker + framing. */
+#include "device.h"
+
+const device_settings_t device_default_settings = {
+    { 100u, 1000u },   /* tracker: rate_hz, gyro_fs_dps */
+    8u,                /* accel_fs_g */
+    FRAME_SENSOR_UNKNOWN,
+    { 0u, 1u, 0u },    /* fw_version */
+    "pitatto",
+    0u,                /* compact */
+};
+
+/* FS_SEL / AFS_SEL code of full scale fs = base * 2^code, or -1 */
+static int range_code(unsigned fs, unsigned base)
+{
+    int code;
+    for (code = 0; code < 4; code++) {
+        if (fs == (base << code)) {
+            return code;
+        }
+    }
+    return -1;
+}
+
+static int saturated(const int16_t counts[3])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (counts[i] == INT16_MAX || counts[i] == INT16_MIN) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int device_init(device_t *d, const device_settings_t *s)
+{
+    rest_settings_t rs = rest_default_settings;
+    int gyro_code, accel_code, i;
+
+    if (d == NULL || s == NULL) {
+        return -1;
+    }
+    gyro_code = range_code(s->tracker.gyro_fs_dps, 250u);
+    accel_code = range_code(s->accel_fs_g, 2u);
+    if (gyro_code < 0 || accel_code < 0 || tracker_init(&d->tracker, &s->tracker) != 0) {
+        return -1;
+    }
+    rs.rate_hz = s->tracker.rate_hz;
+    rs.gyro_fs_dps = s->tracker.gyro_fs_dps;
+    rs.accel_fs_g = s->accel_fs_g;
+    rest_init(&d->rest, &rs);
+    d->settings = *s;
+    for (i = 0; i < 3; i++) {
+        d->bias_q8[i] = 0;
+    }
+    d->sample_seq = 0u;
+    d->info_seq = 0u;
+    d->event_seq = 0u;
+    d->samples_since_info = 0u;
+    d->ranges = FRAME_RANGES(gyro_code, accel_code);
+    return 0;
+}
+
+size_t device_boot(device_t *d, uint32_t time_us, uint8_t out[DEVICE_BOOT_MAX])
+{
+    size_t n = 0u;
+    out[n++] = 0u;
+    n += device_info(d, time_us, out + n);
+    n += device_event(d, FRAME_EVENT_BOOT, 0, time_us, out + n);
+    return n;
+}
+
+/* Encode the current attitude with the given counts and status. */
+static size_t encode(device_t *d, const int16_t gyro_counts[3], const int16_t accel_counts[3],
+                     uint8_t status, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE])
+{
+    size_t n;
+    int i;
+    if (d->settings.compact) {
+        frame_compact_t f;
+        f.seq = d->sample_seq;
+        f.time_us = time_us;
+        tracker_get_quat_q14(&d->tracker, f.quat_q14);
+        for (i = 0; i < 3; i++) {
+            f.gyro_counts[i] = gyro_counts[i];
+        }
+        f.status = status;
+        f.ranges = d->ranges;
+        n = frame_encode_compact(out, &f);
+    } else {
+        frame_sample_t f;
+        f.seq = d->sample_seq;
+        f.time_us = time_us;
+        tracker_get_e123_q14(&d->tracker, f.e123_q14);
+        for (i = 0; i < 3; i++) {
+            f.gyro_counts[i] = gyro_counts[i];
+            f.accel_counts[i] = accel_counts[i];
+        }
+        f.status = status;
+        f.ranges = d->ranges;
+        n = frame_encode_sample(out, &f);
+    }
+    d->sample_seq++;
+    if (d->samples_since_info < 0xFFFFu) {
+        d->samples_since_info++;
+    }
+    return n;
+}
+
+size_t device_sample(device_t *d, const int16_t gyro_counts[3], const int16_t accel_counts[3],
+                     uint32_t time_us, uint8_t out[FRAME_MAX_WIRE])
+{
+    int32_t rate_q8[3];
+    uint8_t status = 0u;
+    int i;
+
+    rest_update(&d->rest, gyro_counts, accel_counts);
+    rest_get_bias_q8(&d->rest, d->bias_q8);
+    for (i = 0; i < 3; i++) {
+        rate_q8[i] = (int32_t)gyro_counts[i] * 256 - d->bias_q8[i];
+    }
+    tracker_update(&d->tracker, rate_q8);
+
+    if (rest_is_resting(&d->rest)) {
+        status |= FRAME_STATUS_RESTING;
+    }
+    if (rest_is_calibrated(&d->rest)) {
+        status |= FRAME_STATUS_BIAS_CALIBRATED;
+    }
+    if (saturated(gyro_counts)) {
+        status |= FRAME_STATUS_GYRO_SATURATED;
+    }
+    if (saturated(accel_counts)) {
+        status |= FRAME_STATUS_ACCEL_SATURATED;
+    }
+    return encode(d, gyro_counts, accel_counts, status, time_us, out);
+}
+
+size_t device_sample_fault(device_t *d, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE])
+{
+    static const int16_t zero[3] = { 0, 0, 0 };
+    uint8_t status = FRAME_STATUS_SENSOR_FAULT;
+    if (rest_is_calibrated(&d->rest)) {
+        status |= FRAME_STATUS_BIAS_CALIBRATED;
+    }
+    return encode(d, zero, zero, status, time_us, out);
+}
+
+int device_info_due(const device_t *d)
+{
+    return d->samples_since_info >= d->settings.tracker.rate_hz;
+}
+
+size_t device_info(device_t *d, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE])
+{
+    frame_info_t f;
+    f.seq = d->info_seq++;
+    f.time_us = time_us;
+    f.fw_version[0] = d->settings.fw_version[0];
+    f.fw_version[1] = d->settings.fw_version[1];
+    f.fw_version[2] = d->settings.fw_version[2];
+    f.sensor_model = d->settings.sensor_model;
+    f.rate_hz = d->settings.tracker.rate_hz;
+    f.gyro_fs_dps = d->settings.tracker.gyro_fs_dps;
+    f.accel_fs_g = d->settings.accel_fs_g;
+    f.name = d->settings.name;
+    d->samples_since_info = 0u;
+    return frame_encode_info(out, &f);
+}
+
+size_t device_event(device_t *d, uint8_t kind, int32_t value, uint32_t time_us,
+                    uint8_t out[FRAME_MAX_WIRE])
+{
+    frame_event_t f;
+    f.seq = d->event_seq++;
+    f.time_us = time_us;
+    f.kind = kind;
+    f.value = value;
+    return frame_encode_event(out, &f);
+}
+
+void device_get_bias_q8(const device_t *d, int32_t bias_q8[3])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        bias_q8[i] = d->bias_q8[i];
+    }
+}
+
+const tracker_t *device_tracker(const device_t *d)
+{
+    return &d->tracker;
+}

@@ -1,0 +1,81 @@
+/* What every port runs per sample: rest detection and gyro bias, the E123
+ * tracker with the bias removed, and the wire frames.
+ *
+ *   device_settings_t s = device_default_settings;
+ *   s.sensor_model = FRAME_SENSOR_MPU6050;
+ *   if (device_init(&d, &s) != 0) { ...bad settings... }
+ *   send(out, device_boot(&d, now_us, out));
+ *   per sample:  send(out, device_sample(&d, gyro, accel, now_us, out));
+ *                if (device_info_due(&d)) send(out, device_info(&d, now_us, out));
+ */
+#ifndef PITATTO_DEVICE_H
+#define PITATTO_DEVICE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "fixed.h"
+#include "frame.h"
+#include "rest.h"
+#include "tracker.h"
+
+typedef struct {
+    tracker_settings_t tracker; /* rate_hz and gyro_fs_dps: 250, 500, 1000 or 2000 */
+    uint8_t accel_fs_g;         /* 2, 4, 8 or 16 */
+    uint8_t sensor_model;       /* FRAME_SENSOR_* */
+    uint8_t fw_version[3];      /* major minor patch */
+    const char *name;           /* UTF-8, kept by pointer: must outlive the device; NULL = empty */
+    uint8_t compact;            /* nonzero: compact sample frames (quaternion, no accel) */
+} device_settings_t;
+
+/* 100 Hz, 1000 dps, 8 g, model 0, fw 0.1.0, name "pitatto", full samples */
+extern const device_settings_t device_default_settings;
+
+typedef struct {
+    /* private */
+    device_settings_t settings;
+    tracker_t tracker;
+    rest_t rest;
+    int32_t bias_q8[3]; /* bias removed at the last sample */
+    uint16_t sample_seq;
+    uint16_t info_seq;
+    uint16_t event_seq;
+    uint16_t samples_since_info;
+    uint8_t ranges;
+} device_t;
+
+#define DEVICE_BOOT_MAX (1u + 2u * FRAME_MAX_WIRE)
+
+/* 0 ok; -1 for a full scale the ranges byte cannot carry or settings the
+ * tracker rejects (see tracker_init). */
+int device_init(device_t *d, const device_settings_t *s);
+
+/* Boot bytes: one 0x00 (ends a half frame on the host), the info frame, the
+ * boot event. Returns the byte count. */
+size_t device_boot(device_t *d, uint32_t time_us, uint8_t out[DEVICE_BOOT_MAX]);
+
+/* One sensor sample: rest and bias update, tracker update with the bias
+ * removed, status (saturated when an axis reads 32767 or -32768), then one
+ * sample frame (compact frame when settings.compact). Returns the byte count. */
+size_t device_sample(device_t *d, const int16_t gyro_counts[3], const int16_t accel_counts[3],
+                     uint32_t time_us, uint8_t out[FRAME_MAX_WIRE]);
+
+/* The sensor did not answer: a sample frame with the attitude held, counts 0
+ * and FRAME_STATUS_SENSOR_FAULT; the sample counter advances as usual. */
+size_t device_sample_fault(device_t *d, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE]);
+
+/* True when rate_hz samples have gone by since the last info frame. */
+int device_info_due(const device_t *d);
+
+/* An info frame (resets the due count). */
+size_t device_info(device_t *d, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE]);
+
+/* An event frame, kind FRAME_EVENT_*. */
+size_t device_event(device_t *d, uint8_t kind, int32_t value, uint32_t time_us,
+                    uint8_t out[FRAME_MAX_WIRE]);
+
+/* For tests: the bias (Q8 counts) removed at the last sample. */
+void device_get_bias_q8(const device_t *d, int32_t bias_q8[3]);
+
+const tracker_t *device_tracker(const device_t *d);
+
+#endif

@@ -1,0 +1,353 @@
+/* The per-sample device glue: boot bytes, frames, counters, status bits, and
+ * that the attitude it sends is the tracker's with the rest detector's bias. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "check.h"
+#include "gait.h"
+#include "wire.h"
+#include "../core/device.h"
+
+#define PI 3.14159265358979323846
+
+static const int16_t still_gyro[3] = { 31, -18, 9 };
+static const int16_t flat_accel[3] = { 4096, 0, 0 };
+
+static int one_frame(const uint8_t *out, size_t n, wire_frame_t *f)
+{
+    return n > 0 && n <= FRAME_MAX_WIRE && wire_split(out, n, f, 1, NULL) == 1;
+}
+
+static void init_cases(void)
+{
+    static const struct {
+        uint16_t rate_hz, gyro_fs_dps;
+        uint8_t accel_fs_g;
+        int want;
+        uint8_t ranges;
+        const char *why;
+    } cases[] = {
+        { 100, 1000, 8, 0, 10, "the defaults: ranges 1000 dps / 8 g = gyro code 2, accel code 2" },
+        { 100, 250, 2, 0, 0, "250 dps / 2 g are codes 0 / 0" },
+        { 100, 2000, 16, 0, 15, "2000 dps / 16 g are codes 3 / 3" },
+        { 200, 500, 4, 0, 5, "500 dps / 4 g are codes 1 / 1" },
+        { 100, 300, 8, -1, 0, "300 dps has no FS_SEL code" },
+        { 100, 1000, 3, -1, 0, "3 g has no AFS_SEL code" },
+        { 100, 4000, 8, -1, 0, "4000 dps is beyond the ranges byte" },
+        { 50, 2000, 8, -1, 0, "2000 dps at 50 Hz is rejected by the tracker (0.7 rad per sample)" },
+        { 0, 1000, 8, -1, 0, "a zero sample rate is rejected" },
+    };
+    size_t c;
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        device_settings_t s = device_default_settings;
+        device_t d;
+        int rc;
+        s.tracker.rate_hz = cases[c].rate_hz;
+        s.tracker.gyro_fs_dps = cases[c].gyro_fs_dps;
+        s.accel_fs_g = cases[c].accel_fs_g;
+        rc = device_init(&d, &s);
+        if (rc == 0 && cases[c].want == 0) {
+            uint8_t out[FRAME_MAX_WIRE];
+            wire_frame_t f;
+            size_t n = device_sample(&d, still_gyro, flat_accel, 0, out);
+            check(one_frame(out, n, &f) && f.payload[31] == cases[c].ranges, cases[c].why, "ranges %u, want %u",
+                  f.payload[31], cases[c].ranges);
+        } else {
+            check(rc == cases[c].want, cases[c].why, "device_init = %d, want %d", rc, cases[c].want);
+        }
+    }
+    check(device_init(NULL, &device_default_settings) == -1, "a NULL device is refused", "not -1");
+    {
+        const device_settings_t *s = &device_default_settings;
+        check(s->tracker.rate_hz == 100 && s->tracker.gyro_fs_dps == 1000 && s->accel_fs_g == 8 &&
+                  s->sensor_model == 0 && s->fw_version[0] == 0 && s->fw_version[1] == 1 && s->fw_version[2] == 0 &&
+                  strcmp(s->name, "pitatto") == 0 && s->compact == 0,
+              "the default settings: 100 Hz, 1000 dps, 8 g, model 0, fw 0.1.0, \"pitatto\", full samples", "differs");
+    }
+}
+
+static void boot_case(void)
+{
+    device_settings_t s = device_default_settings;
+    device_t d;
+    uint8_t out[DEVICE_BOOT_MAX];
+    wire_frame_t f[4];
+    size_t n, i, zeros = 0;
+    int frames, empty;
+    s.sensor_model = FRAME_SENSOR_VIRTUAL;
+    s.name = "pitatto-sim";
+    s.fw_version[0] = 1, s.fw_version[1] = 2, s.fw_version[2] = 3;
+    device_init(&d, &s);
+    n = device_boot(&d, 1234u, out);
+    for (i = 0; i < n; i++) {
+        zeros += out[i] == 0;
+    }
+    frames = wire_split(out, n, f, 4, &empty);
+    check(n >= 1 && n <= DEVICE_BOOT_MAX && out[0] == 0 && zeros == 3,
+          "boot bytes start with one 0x00 and hold exactly two more (the frame delimiters)", "%zu bytes, %zu zeros", n,
+          zeros);
+    check(frames == 2 && empty == 1 && f[0].type == FRAME_TYPE_INFO && f[0].seq == 0 && f[0].time_us == 1234u &&
+              f[0].payload[0] == 1 && f[0].payload[1] == 2 && f[0].payload[2] == 3 &&
+              f[0].payload[3] == FRAME_SENSOR_VIRTUAL && wire_u16(f[0].payload + 4) == 100 &&
+              wire_u16(f[0].payload + 6) == 1000 && f[0].payload[8] == 8 && f[0].payload[9] == 11 &&
+              memcmp(f[0].payload + 10, "pitatto-sim", 11) == 0,
+          "the first boot frame is info seq 0 carrying the settings and the name", "frames %d type %u", frames,
+          frames > 0 ? f[0].type : 0u);
+    check(frames == 2 && f[1].type == FRAME_TYPE_EVENT && f[1].seq == 0 && f[1].payload_len == 5 &&
+              f[1].payload[0] == FRAME_EVENT_BOOT && wire_u32(f[1].payload + 1) == 0 && f[1].time_us == 1234u,
+          "the second boot frame is the boot event, event seq 0, value 0", "type %u", frames == 2 ? f[1].type : 0u);
+    check(!device_info_due(&d), "no info is due right after boot (boot sent one)", "due");
+}
+
+static void counter_cases(void)
+{
+    device_t d;
+    uint8_t out[FRAME_MAX_WIRE];
+    wire_frame_t f;
+    long i;
+    int seq_ok = 1, time_ok = 1, due_ok = 1, raw_ok = 1;
+    device_init(&d, &device_default_settings);
+    device_boot(&d, 0, (uint8_t[DEVICE_BOOT_MAX]){ 0 });
+    for (i = 0; i < 65537L; i++) {
+        size_t n = device_sample(&d, still_gyro, flat_accel, (uint32_t)(i * 10000L), out);
+        if (!one_frame(out, n, &f) || f.type != FRAME_TYPE_SAMPLE || f.seq != (uint16_t)i) {
+            seq_ok = 0;
+        }
+        time_ok &= f.time_us == (uint32_t)(i * 10000L);
+        raw_ok &= wire_i16(f.payload + 18) == 31 && wire_i16(f.payload + 20) == -18 && wire_i16(f.payload + 24) == 4096;
+        if (i < 99) {
+            due_ok &= !device_info_due(&d);
+        } else if (i == 99) {
+            due_ok &= device_info_due(&d);
+            n = device_info(&d, 990000u, out);
+            due_ok &= one_frame(out, n, &f) && f.type == FRAME_TYPE_INFO && f.seq == 1 && !device_info_due(&d);
+        } else if (i < 199) {
+            due_ok &= !device_info_due(&d);
+        } else if (i == 199) {
+            due_ok &= device_info_due(&d);
+            device_info(&d, 1990000u, out);
+        }
+    }
+    check(seq_ok, "sample seq counts 0, 1, 2, ... and wraps from 65535 to 0", "at sample %ld", i);
+    check(time_ok, "each sample frame carries the time_us it was given", "mismatch");
+    check(raw_ok, "sample frames carry the raw counts, before bias removal", "mismatch");
+    check(due_ok, "info is due once every rate_hz samples and device_info clears it", "mismatch");
+    {
+        size_t n = device_event(&d, FRAME_EVENT_BUTTON, 5, 42u, out);
+        check(one_frame(out, n, &f) && f.type == FRAME_TYPE_EVENT && f.seq == 1 && f.payload[0] == FRAME_EVENT_BUTTON &&
+                  wire_u32(f.payload + 1) == 5,
+              "events have their own counter: the first after boot is event seq 1", "seq %u kind %u", f.seq,
+              f.payload[0]);
+    }
+    {
+        device_settings_t s = device_default_settings;
+        int k, ok = 1;
+        s.tracker.rate_hz = 50;
+        device_init(&d, &s);
+        for (k = 1; k <= 50; k++) {
+            device_sample(&d, still_gyro, flat_accel, 0, out);
+            ok &= device_info_due(&d) == (k == 50);
+        }
+        check(ok, "at 50 Hz info is due after 50 samples: once a second", "mismatch");
+    }
+}
+
+static void saturation_cases(void)
+{
+    static const struct {
+        int16_t gyro[3], accel[3];
+        uint8_t want;
+        const char *why;
+    } cases[] = {
+        { { 0, 0, 0 }, { 4096, 0, 0 }, 0, "ordinary counts set no saturation bit" },
+        { { 32767, 0, 0 }, { 4096, 0, 0 }, FRAME_STATUS_GYRO_SATURATED, "gyro x at +32767 is saturated" },
+        { { 0, -32768, 0 }, { 4096, 0, 0 }, FRAME_STATUS_GYRO_SATURATED, "gyro y at -32768 is saturated" },
+        { { 0, 0, 32766 }, { 4096, 0, 0 }, 0, "32766 is not the limit" },
+        { { 0, 0, -32767 }, { 4096, 0, 0 }, 0, "-32767 is not the limit" },
+        { { 0, 0, 0 }, { 0, 0, 32767 }, FRAME_STATUS_ACCEL_SATURATED, "accel z at +32767 is saturated" },
+        { { 0, 0, 0 }, { -32768, 0, 0 }, FRAME_STATUS_ACCEL_SATURATED, "accel x at -32768 is saturated" },
+        { { 0, 0, 32767 }, { 0, -32768, 0 }, FRAME_STATUS_GYRO_SATURATED | FRAME_STATUS_ACCEL_SATURATED,
+          "both saturated at once set both bits" },
+    };
+    size_t c;
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        device_t d;
+        uint8_t out[FRAME_MAX_WIRE];
+        wire_frame_t f;
+        size_t n;
+        uint8_t sat;
+        device_init(&d, &device_default_settings);
+        n = device_sample(&d, cases[c].gyro, cases[c].accel, 0, out);
+        sat = one_frame(out, n, &f) ? (uint8_t)(f.payload[30] & 0x0Cu) : 0xFFu;
+        check(sat == cases[c].want, cases[c].why, "status bits %02x, want %02x", sat, cases[c].want);
+    }
+}
+
+/* Status bits, bias and tracker consistency over a stand-walk run. */
+static void run_case(void)
+{
+    const int16_t bias_counts[3] = { 31, -18, 9 };
+    device_t d;
+    tracker_t mirror;
+    double e_ref[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    double k = 1000.0 * PI / 180.0 / 32768.0 / 100.0, max_err = 0.0;
+    int i, j, mirror_ok = 1, frame_ok = 1, rested = 0, calibrated_at = -1, moving_resting = 0;
+    int32_t bias[3] = { 0, 0, 0 }, bias_after_stand[3] = { 0, 0, 0 };
+
+    gait_init(11u);
+    device_init(&d, &device_default_settings);
+    tracker_init(&mirror, &tracker_default_settings);
+    for (i = 0; i < 6000; i++) {
+        int16_t g[3], a[3];
+        int32_t rate_q8[3];
+        uint8_t out[FRAME_MAX_WIRE];
+        q14_t e14[9];
+        wire_frame_t f;
+        double w[3];
+        size_t n;
+        if (i < 300) { /* stand perfectly still (no sway) for the first 3 s */
+            for (j = 0; j < 3; j++) {
+                g[j] = (int16_t)(bias_counts[j] + (i * 7 + j * 3) % 5 - 2);
+                a[j] = flat_accel[j];
+                w[j] = 0.0;
+            }
+        } else {
+            gait_counts(i / 100.0, bias_counts, 0.05, g, a);
+            gait_rate(i / 100.0, w);
+        }
+        n = device_sample(&d, g, a, (uint32_t)i * 10000u, out);
+        device_get_bias_q8(&d, bias);
+        if (i == 299) {
+            memcpy(bias_after_stand, bias, sizeof bias);
+        }
+        for (j = 0; j < 3; j++) {
+            rate_q8[j] = (int32_t)g[j] * 256 - bias[j];
+        }
+        tracker_update(&mirror, rate_q8);
+        mirror_ok &= memcmp(mirror.e123_q30, device_tracker(&d)->e123_q30, sizeof mirror.e123_q30) == 0;
+        {
+            /* exact f64 of the same counts minus the same bias */
+            double phi[3], th, aa, bb, kx[9], r[9], out9[9];
+            int rr, cc, kk;
+            for (j = 0; j < 3; j++) {
+                phi[j] = rate_q8[j] / 256.0 * k;
+            }
+            th = sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]);
+            aa = th > 0 ? sin(th) / th : 1.0;
+            bb = th > 0 ? 2.0 * sin(th / 2) * sin(th / 2) / (th * th) : 0.5;
+            kx[0] = 0, kx[1] = phi[2], kx[2] = -phi[1], kx[3] = -phi[2], kx[4] = 0, kx[5] = phi[0];
+            kx[6] = phi[1], kx[7] = -phi[0], kx[8] = 0;
+            for (cc = 0; cc < 3; cc++) {
+                for (rr = 0; rr < 3; rr++) {
+                    double k2 = 0;
+                    for (kk = 0; kk < 3; kk++) {
+                        k2 += kx[3 * kk + rr] * kx[3 * cc + kk];
+                    }
+                    r[3 * cc + rr] = (rr == cc) + aa * kx[3 * cc + rr] + bb * k2;
+                }
+            }
+            for (cc = 0; cc < 3; cc++) {
+                for (rr = 0; rr < 3; rr++) {
+                    double s = 0;
+                    for (kk = 0; kk < 3; kk++) {
+                        s += e_ref[3 * kk + rr] * r[3 * cc + kk];
+                    }
+                    out9[3 * cc + rr] = s;
+                }
+            }
+            memcpy(e_ref, out9, sizeof out9);
+            for (rr = 0; rr < 9; rr++) {
+                max_err = fmax(max_err, fabs(device_tracker(&d)->e123_q30[rr] / 1073741824.0 - e_ref[rr]));
+            }
+        }
+        tracker_get_e123_q14(device_tracker(&d), e14);
+        if (!one_frame(out, n, &f) || f.payload_len != 32) {
+            frame_ok = 0;
+        } else {
+            for (j = 0; j < 9; j++) {
+                frame_ok &= wire_i16(f.payload + 2 * j) == e14[j];
+            }
+            if (f.payload[30] & FRAME_STATUS_RESTING) {
+                rested = 1;
+                moving_resting += fabs(w[2]) > 0.5;
+            }
+            if ((f.payload[30] & FRAME_STATUS_BIAS_CALIBRATED) && calibrated_at < 0) {
+                calibrated_at = i;
+            }
+        }
+    }
+    printf("measured: 60 s stand + walk through the device vs f64: max element error %.3g, calibrated at sample %d, "
+           "bias after the first stand %.3f %.3f %.3f counts\n",
+           max_err, calibrated_at, bias_after_stand[0] / 256.0, bias_after_stand[1] / 256.0,
+           bias_after_stand[2] / 256.0);
+    check(mirror_ok, "the device's attitude is exactly a tracker fed counts minus device_get_bias_q8",
+          "diverged at some sample");
+    check(max_err < 0.05 * PI / 180.0, "through the device, 60 s of walking stays within 0.05 deg of exact f64",
+          "max element error %.3g", max_err);
+    check(frame_ok, "each sample frame carries the tracker's E123 in Q14", "mismatch");
+    check(rested && moving_resting == 0, "the resting bit is set while standing and never while swinging",
+          "rested %d, resting in swing %d", rested, moving_resting);
+    check(calibrated_at == 137 && fabs(bias_after_stand[0] / 256.0 - 31) < 0.1 &&
+              fabs(bias_after_stand[1] / 256.0 + 18) < 0.1 && fabs(bias_after_stand[2] / 256.0 - 9) < 0.1,
+          "standing still calibrates the bias after quiet_ms + one block (sample 137) and the device removes it",
+          "calibrated at %d, bias %.3f %.3f %.3f", calibrated_at, bias_after_stand[0] / 256.0,
+          bias_after_stand[1] / 256.0, bias_after_stand[2] / 256.0);
+}
+
+static void compact_and_fault_cases(void)
+{
+    device_settings_t s = device_default_settings;
+    device_t d;
+    uint8_t out[FRAME_MAX_WIRE];
+    wire_frame_t f;
+    q14_t qt[4];
+    const int16_t turn[3] = { 0, 0, 5000 };
+    size_t n;
+    int i;
+    s.compact = 1;
+    device_init(&d, &s);
+    n = device_sample(&d, still_gyro, flat_accel, 10u, out);
+    check(one_frame(out, n, &f) && f.type == FRAME_TYPE_COMPACT && f.payload_len == 16 &&
+              wire_i16(f.payload + 8) == 31 && f.payload[15] == 10,
+          "compact mode sends type 3 frames of 16 payload bytes with raw gyro counts and ranges", "type %u len %zu",
+          f.type, f.payload_len);
+    for (i = 0; i < 50; i++) {
+        n = device_sample(&d, turn, flat_accel, 10u, out);
+    }
+    tracker_get_quat_q14(device_tracker(&d), qt);
+    check(one_frame(out, n, &f) && f.seq == 50 && wire_i16(f.payload) == qt[0] && wire_i16(f.payload + 6) == qt[3] &&
+              qt[3] > 4000,
+          "compact frames carry the tracker's quaternion (here a turn about z)", "w %d z %d", qt[0], qt[3]);
+
+    device_init(&d, &device_default_settings);
+    for (i = 0; i < 20; i++) {
+        device_sample(&d, turn, flat_accel, 0u, out);
+    }
+    n = device_sample_fault(&d, 77u, out);
+    {
+        q14_t e14[9];
+        int held = 1;
+        tracker_get_e123_q14(device_tracker(&d), e14);
+        for (i = 0; i < 9; i++) {
+            held &= one_frame(out, n, &f) && wire_i16(f.payload + 2 * i) == e14[i];
+        }
+        for (i = 18; i < 30; i++) {
+            held &= f.payload[i] == 0;
+        }
+        check(held && f.seq == 20 && (f.payload[30] & FRAME_STATUS_SENSOR_FAULT) && f.time_us == 77u,
+              "a sensor fault frame holds the attitude, zeroes the counts, sets the fault bit, advances seq",
+              "seq %u status %02x", f.seq, f.payload[30]);
+    }
+}
+
+int main(void)
+{
+    init_cases();
+    boot_case();
+    counter_cases();
+    saturation_cases();
+    run_case();
+    compact_and_fault_cases();
+    return check_finish("device");
+}
