@@ -1,0 +1,203 @@
+import {
+  Color,
+  DirectionalLight,
+  GridHelper,
+  Group,
+  HemisphereLight,
+  Matrix4,
+  PerspectiveCamera,
+  Quaternion,
+  Scene,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { AxisArrow } from './AxisArrow.ts';
+import { LegModel, SOLE_BELOW_SENSOR_M } from './LegModel.ts';
+import { ReferenceAxes } from './ReferenceAxes.ts';
+
+/** Fixed axis colours: e1 red, e2 green, e3 blue (style.css gives the legend the same). */
+export const AXIS_COLORS = ['#d93025', '#188038', '#1a66d9'] as const;
+
+const BACKGROUND = 0xf3f5f8;
+/** Vertical field of view on a landscape canvas; a portrait one keeps the same horizontal field. */
+const FOV_DEG = 38;
+const FOV_MAX_DEG = 75;
+const ARROW_LENGTH_M = 0.3;
+const CAMERA_TARGET = new Vector3(0, -0.06, 0);
+const CAMERA_HOME = new Vector3(1.0, 0.32, 1.18);
+
+// scratch, so that setting an attitude and drawing allocate nothing
+const _m = new Matrix4();
+const _q = new Quaternion();
+
+/**
+ * The sensor's attitude in 3D: e1 e2 e3 arrows, the leg boxes, the reference axes and a floor grid.
+ *
+ * Reference coordinates map to three.js world coordinates by a fixed rotation: reference x (the
+ * shank's direction at boot, "up") is world +Y, reference y (forward) is world +Z (toward the
+ * default camera) and reference z is world +X. The scene draws only when the attitude changed,
+ * the camera moved or the canvas was resized.
+ */
+export class AttitudeScene {
+  readonly canvas: HTMLCanvasElement;
+  private readonly container: HTMLElement;
+  private readonly renderer: WebGLRenderer;
+  private readonly scene = new Scene();
+  private readonly camera = new PerspectiveCamera(FOV_DEG, 1, 0.01, 20);
+  private readonly controls: OrbitControls;
+  private readonly body = new Group();
+  private readonly arrows: AxisArrow[] = [];
+  private readonly leg = new LegModel();
+  private readonly reference = new ReferenceAxes(0.42);
+  private readonly grid = new GridHelper(2, 20, 0xaab3bf, 0xd9dee5);
+  private readonly resizeObserver: ResizeObserver;
+  /** The attitude to show, column-major E123 in reference coordinates. */
+  private readonly e123 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+  private attitudeDirty = true;
+  private frameId = 0;
+  private disposed = false;
+
+  /** Creates the canvas inside `container` and fills it; throws when WebGL is unavailable. */
+  constructor(container: HTMLElement) {
+    this.container = container;
+    this.renderer = new WebGLRenderer({ antialias: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.setClearColor(BACKGROUND);
+    this.canvas = this.renderer.domElement;
+    this.canvas.setAttribute('aria-label', 'Sensor attitude in 3D: drag to orbit, pinch or scroll to zoom');
+    this.canvas.setAttribute('role', 'img');
+    container.appendChild(this.canvas);
+
+    this.scene.background = new Color(BACKGROUND);
+    this.scene.add(new HemisphereLight(0xffffff, 0x9aa3ad, 2.0));
+    const sun = new DirectionalLight(0xffffff, 2.0);
+    sun.position.set(1.2, 2.4, 1.8);
+    this.scene.add(sun);
+
+    this.grid.position.y = -SOLE_BELOW_SENSOR_M;
+    this.scene.add(this.grid);
+
+    // reference frame -> world: x -> +Y, y -> +Z, z -> +X (a proper rotation)
+    const frame = new Group();
+    frame.quaternion.setFromRotationMatrix(_m.set(0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1));
+    frame.add(this.reference, this.body);
+    this.scene.add(frame);
+
+    const labels = ['e1', 'e2', 'e3'];
+    for (let axis = 0; axis < 3; axis++) {
+      const arrow = new AxisArrow({
+        direction: new Vector3().setComponent(axis, 1),
+        length_m: ARROW_LENGTH_M,
+        color: AXIS_COLORS[axis],
+        labelColor: AXIS_COLORS[axis],
+        label: labels[axis],
+        radius_m: 0.006,
+      });
+      this.arrows.push(arrow);
+      this.body.add(arrow);
+    }
+    this.body.add(this.leg);
+
+    this.controls = new OrbitControls(this.camera, this.canvas);
+    this.controls.enableDamping = true;
+    this.controls.dampingFactor = 0.12;
+    this.controls.minDistance = 0.35;
+    this.controls.maxDistance = 4;
+    this.controls.addEventListener('change', this.requestRender);
+    this.resetView();
+
+    this.canvas.addEventListener('webglcontextlost', this.onContextLost);
+    this.canvas.addEventListener('webglcontextrestored', this.requestRender);
+    this.resizeObserver = new ResizeObserver(this.resize);
+    this.resizeObserver.observe(container);
+    this.resize();
+  }
+
+  /**
+   * Shows an attitude: E123 as 9 direction cosines, column-major (e1x e1y e1z e2x ... e3z), each
+   * column a sensor axis in reference coordinates. The values are copied; non-finite input is ignored.
+   */
+  setAttitude(e123: ArrayLike<number>): void {
+    let changed = false;
+    for (let i = 0; i < 9; i++) {
+      if (!Number.isFinite(e123[i])) return;
+      if (e123[i] !== this.e123[i]) changed = true;
+    }
+    if (!changed) return;
+    for (let i = 0; i < 9; i++) this.e123[i] = e123[i];
+    this.attitudeDirty = true;
+    this.requestRender();
+  }
+
+  /** Puts the camera back where it started. */
+  resetView(): void {
+    this.camera.position.copy(CAMERA_HOME);
+    this.controls.target.copy(CAMERA_TARGET);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** Schedules one draw on the next animation frame (at most one is pending). */
+  readonly requestRender = (): void => {
+    if (this.frameId === 0 && !this.disposed) this.frameId = requestAnimationFrame(this.tick);
+  };
+
+  /** Draws now. */
+  render(): void {
+    if (this.disposed) return;
+    if (this.attitudeDirty) {
+      const e = this.e123;
+      // Matrix4.set takes rows; E123 is stored by columns
+      _m.set(e[0], e[3], e[6], 0, e[1], e[4], e[7], 0, e[2], e[5], e[8], 0, 0, 0, 0, 1);
+      _q.setFromRotationMatrix(_m).normalize();
+      this.body.quaternion.copy(_q);
+      this.attitudeDirty = false;
+    }
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  private readonly tick = (): void => {
+    this.frameId = 0;
+    // while damping settles, update() moves the camera and its 'change' asks for the next frame
+    this.controls.update();
+    this.render();
+  };
+
+  private readonly resize = (): void => {
+    const width = Math.max(1, this.container.clientWidth);
+    const height = Math.max(1, this.container.clientHeight);
+    this.renderer.setSize(width, height);
+    const aspect = width / height;
+    const halfFov_rad = (FOV_DEG * Math.PI) / 360;
+    this.camera.aspect = aspect;
+    this.camera.fov = aspect >= 1 ? FOV_DEG : Math.min(FOV_MAX_DEG, (360 / Math.PI) * Math.atan(Math.tan(halfFov_rad) / aspect));
+    this.camera.updateProjectionMatrix();
+    // draw at once: a resized canvas is blank until the next draw
+    this.render();
+  };
+
+  private readonly onContextLost = (event: Event): void => {
+    // let the browser restore the context; 'webglcontextrestored' then redraws
+    event.preventDefault();
+  };
+
+  /** Stops drawing and frees the renderer, the controls and every GPU resource. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    if (this.frameId !== 0) cancelAnimationFrame(this.frameId);
+    this.frameId = 0;
+    this.resizeObserver.disconnect();
+    this.controls.removeEventListener('change', this.requestRender);
+    this.controls.dispose();
+    this.canvas.removeEventListener('webglcontextlost', this.onContextLost);
+    this.canvas.removeEventListener('webglcontextrestored', this.requestRender);
+    for (const arrow of this.arrows) arrow.dispose();
+    this.leg.dispose();
+    this.reference.dispose();
+    this.grid.dispose();
+    this.renderer.dispose();
+    this.canvas.remove();
+  }
+}
