@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "motion.h"
+#include "test_cases.h"
 
 #define PI     3.14159265358979323846
 #define DEG    (PI / 180.0)
@@ -509,12 +510,6 @@ static int case_bad_settings(void)
     return ok;
 }
 
-typedef struct {
-    const char *name;
-    int (*run)(void);
-    const char *why;
-} test_case_t;
-
 static const test_case_t cases[] = {
     { "swing peak rate", case_swing_peak, "the shank's sagittal rate must peak at 3-6 rad/s in swing, as in real gait" },
     { "cadence from gyro", case_cadence, "~1 stride per second and 15 +-1 strides per bout, counted from the signal a detector sees" },
@@ -539,15 +534,5 @@ static const test_case_t cases[] = {
 
 int main(void)
 {
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        detail[0] = '\0';
-        const int ok = cases[i].run();
-        printf("%s %s: %s\n", ok ? "ok  " : "FAIL", cases[i].name, detail);
-        if (!ok) printf("     why: %s\n", cases[i].why);
-        if (ok) passed++;
-        else failed++;
-    }
-    printf("motion: %d passed, %d failed\n", passed, failed);
-    return failed == 0 ? 0 : 1;
+    return test_cases_run("motion", cases, sizeof cases / sizeof cases[0], detail);
 }

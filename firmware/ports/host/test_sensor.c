@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sensor.h"
+#include "test_cases.h"
 
 #define PI     3.14159265358979323846
 #define G_M_S2 9.80665
@@ -245,12 +246,6 @@ static int case_bad_settings(void)
     return ok;
 }
 
-typedef struct {
-    const char *name;
-    int (*run)(void);
-    const char *why;
-} test_case_t;
-
 static const test_case_t cases[] = {
     { "quantise and saturate", case_quantise, "counts are round-to-nearest and clamp at -32768..32767 like the chip" },
     { "scales", case_scales, "counts * scale must equal the protocol's conversion, so the CSV replays to the same counts" },
@@ -264,15 +259,5 @@ static const test_case_t cases[] = {
 
 int main(void)
 {
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        detail[0] = '\0';
-        const int ok = cases[i].run();
-        printf("%s %s: %s\n", ok ? "ok  " : "FAIL", cases[i].name, detail);
-        if (!ok) printf("     why: %s\n", cases[i].why);
-        if (ok) passed++;
-        else failed++;
-    }
-    printf("sensor: %d passed, %d failed\n", passed, failed);
-    return failed == 0 ? 0 : 1;
+    return test_cases_run("sensor", cases, sizeof cases / sizeof cases[0], detail);
 }

@@ -17,6 +17,7 @@
 #include "../../core/cobs.h"
 #include "../../core/crc16.h"
 #include "../../core/frame.h"
+#include "test_cases.h"
 
 #define PI 3.14159265358979323846
 
@@ -521,12 +522,6 @@ static int case_csv_format(void)
     return ok;
 }
 
-typedef struct {
-    const char *name;
-    int (*run)(void);
-    const char *why;
-} test_case_t;
-
 static const test_case_t cases[] = {
     { "30 s at 100 Hz", case_30s, "exactly seconds*rate sample frames, seq 0.., time_us = i*1e6/rate, info once a second" },
     { "200 Hz", case_rate_200, "the rate option drives the device clock and the info frame" },
@@ -562,19 +557,5 @@ int main(int argc, char **argv)
         fprintf(stderr, "test_sim: cannot make a temporary directory\n");
         return 2;
     }
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        detail[0] = '\0';
-        const int ok = cases[i].run();
-        printf("%s %s: %s\n", ok ? "ok  " : "FAIL", cases[i].name, detail);
-        if (!ok) printf("     why: %s\n", cases[i].why);
-        if (ok) passed++;
-        else failed++;
-        fflush(stdout);
-    }
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0) fprintf(stderr, "test_sim: could not remove %s\n", dir);
-    printf("sim: %d passed, %d failed\n", passed, failed);
-    return failed == 0 ? 0 : 1;
+    return test_cases_run("sim", cases, sizeof cases / sizeof cases[0], detail);
 }
