@@ -23,6 +23,7 @@ static int test_cases_run(const char *suite, const test_case_t *cases, size_t co
         if (!ok) printf("     why: %s\n", cases[i].why);
         if (ok) passed++;
         else failed++;
+        fflush(stdout); /* the sim's cases run child processes that share stdout */
     }
     printf("%s: %d passed, %d failed\n", suite, passed, failed);
     return failed == 0 ? 0 : 1;

@@ -557,5 +557,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "test_sim: cannot make a temporary directory\n");
         return 2;
     }
-    return test_cases_run("sim", cases, sizeof cases / sizeof cases[0], detail);
+    const int status = test_cases_run("sim", cases, sizeof cases / sizeof cases[0], detail);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "test_sim: could not remove %s\n", dir);
+    return status;
 }
