@@ -5,10 +5,19 @@
 //! [`StreamDecoder::decode`], and reads fixed-stride `f64` records from the output buffer
 //! and the counters from the stats buffer, all through typed-array views. The record layout
 //! is the contract with `web/src/gyro/stream.ts` (the `REC_*` offsets below).
+//!
+//! Reconstruction: [`reconstruct`] is the batch call (columns in, one `Float64Array` of
+//! [`RECON_STRIDE`] values per sample out, registered at the first sample); [`StreamReconstructor`]
+//! steps samples written into its WASM-side buffer, allocating nothing per call;
+//! [`register_series`] and [`relative_attitude`] register an attitude series. Their layouts are
+//! the contract with `web/src/gyro/reconstruct.ts`. A rejected sample is a `JsError` whose
+//! message starts `sample N: ` (N = 0-based sample index), which the wrapper parses.
 
 use wasm_bindgen::prelude::*;
 
+use crate::attitude::{register_at, relative, Rodrigues, E123};
 use crate::protocol::{Body, Decoder, Frame, INFO_NAME_MAX};
+use crate::reconstruct::{reconstruct_flagged, BiasMode, Mode, Params, Reconstructor, Sample};
 
 /// Input buffer size in bytes; JS pushes larger chunks in pieces.
 const INPUT_CAPACITY: usize = 4096;
@@ -251,4 +260,232 @@ fn utf16_lossy(bytes: &[u8], out: &mut [f64]) -> usize {
         }
     }
     n
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reconstruction
+
+/// `f64` slots per record of [`reconstruct`], [`register_series`] and [`relative_attitude`]:
+/// E123 column-major (9: e1x e1y e1z e2x e2y e2z e3x e3y e3z), quaternion w x y z (4, Hamilton,
+/// sensor to frame, w >= 0), flags (1: FLAG_REST 1, FLAG_GAP 2, FLAG_FIRST 4; 0 for registration).
+pub const RECON_STRIDE: usize = 14;
+const REC_QUAT: usize = 9;
+const REC_FLAGS: usize = 13;
+/// `f64` slots per input sample of [`StreamReconstructor`]: t (s), gx gy gz (rad/s), ax ay az (m/s²).
+const SAMPLE_F64: usize = 7;
+const _: () = assert!(core::mem::size_of::<Sample>() == SAMPLE_F64 * 8 && core::mem::size_of::<E123>() == 72);
+
+/// Params from the CLI's names: mode `gyro`|`6d`, bias `none`|`start`|`auto`|`offline`,
+/// rodrigues `exact`|`one-sine`; the rest are the tuned defaults.
+fn params_from(mode: &str, bias: &str, rodrigues: &str) -> Result<Params, JsError> {
+    let mode = match mode {
+        "gyro" => Mode::Gyro,
+        "6d" => Mode::SixD,
+        _ => return Err(JsError::new(&format!("unknown mode '{mode}' (gyro, 6d)"))),
+    };
+    let bias = match bias {
+        "none" => BiasMode::None,
+        "start" => BiasMode::Start,
+        "auto" => BiasMode::Auto,
+        "offline" => BiasMode::Offline,
+        _ => return Err(JsError::new(&format!("unknown bias '{bias}' (none, start, auto, offline)"))),
+    };
+    let rodrigues = match rodrigues {
+        "exact" => Rodrigues::Exact,
+        "one-sine" => Rodrigues::OneSine,
+        _ => return Err(JsError::new(&format!("unknown rodrigues '{rodrigues}' (exact, one-sine)"))),
+    };
+    Ok(Params { mode, bias, rodrigues, ..Params::default() })
+}
+
+/// Writes E123 and its quaternion into the first 13 slots of `rec`.
+fn put_attitude(rec: &mut [f64], e: &E123) {
+    for (c, col) in e.e.iter().enumerate() {
+        rec[3 * c..3 * c + 3].copy_from_slice(col);
+    }
+    let q = e.to_quat();
+    rec[REC_QUAT..REC_QUAT + 4].copy_from_slice(&[q.w, q.x, q.y, q.z]);
+}
+
+/// Batch reconstruction of a whole recording. `time_s`: n device times (s, strictly increasing);
+/// `gyro`: 3n rates (gx gy gz interleaved, rad/s); `accel`: 3n specific forces (m/s²) or empty
+/// (gyro mode only; rest detection then uses the gyro alone). Returns n records of
+/// [`RECON_STRIDE`] `f64`, registered at the first sample, so record 0 is the identity (6d's
+/// levelled start frame included). Errors: wrong lengths, unknown names, 6d without
+/// accelerometer, or a bad sample (`sample N: …`: NaN/Inf, time not increasing).
+#[wasm_bindgen]
+pub fn reconstruct(
+    time_s: &[f64],
+    gyro: &[f64],
+    accel: &[f64],
+    mode: &str,
+    bias: &str,
+    rodrigues: &str,
+) -> Result<Vec<f64>, JsError> {
+    let params = params_from(mode, bias, rodrigues)?;
+    let n = time_s.len();
+    if gyro.len() != 3 * n {
+        return Err(JsError::new(&format!("reconstruct: gyro has {} values, expected 3 × {n}", gyro.len())));
+    }
+    if !accel.is_empty() && accel.len() != 3 * n {
+        return Err(JsError::new(&format!("reconstruct: accel has {} values, expected 3 × {n} or none", accel.len())));
+    }
+    if accel.is_empty() && params.mode == Mode::SixD && n > 0 {
+        return Err(JsError::new("reconstruct: mode 6d needs the accelerometer (ax, ay, az)"));
+    }
+    let samples: Vec<Sample> = (0..n)
+        .map(|k| Sample {
+            time_s: time_s[k],
+            gyro_rad_s: [gyro[3 * k], gyro[3 * k + 1], gyro[3 * k + 2]],
+            acc_m_s2: if accel.is_empty() { [0.0; 3] } else { [accel[3 * k], accel[3 * k + 1], accel[3 * k + 2]] },
+        })
+        .collect();
+    let (mut att, mut flags) = (Vec::new(), Vec::new());
+    reconstruct_flagged(&params, &samples, &mut att, &mut flags).map_err(|e| JsError::new(&e.to_string()))?;
+    let mut out = vec![0.0; n * RECON_STRIDE];
+    if n == 0 {
+        return Ok(out);
+    }
+    let mut registered = vec![E123::IDENTITY; n];
+    register_at(&att, 0, &mut registered);
+    for ((rec, e), f) in out.chunks_exact_mut(RECON_STRIDE).zip(&registered).zip(&flags) {
+        put_attitude(rec, e);
+        rec[REC_FLAGS] = f64::from(*f);
+    }
+    Ok(out)
+}
+
+/// An attitude series from records of `stride` `f64` (>= 9) whose first 9 are E123 column-major.
+fn series(records: &[f64], stride: usize) -> Result<Vec<E123>, JsError> {
+    if stride < 9 || records.len() % stride != 0 {
+        return Err(JsError::new(&format!(
+            "registration: {} values is not a whole number of records of stride {stride} (>= 9)",
+            records.len()
+        )));
+    }
+    Ok(records
+        .chunks_exact(stride)
+        .map(|r| E123 { e: [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]] })
+        .collect())
+}
+
+fn check_index(what: &str, index: usize, n: usize) -> Result<(), JsError> {
+    if index >= n {
+        return Err(JsError::new(&format!("registration: {what} {index} is outside the series (0..{n})")));
+    }
+    Ok(())
+}
+
+/// Registers a series at sample `index`: record k becomes E_index^T E_k (so record `index` is the
+/// identity), as [`RECON_STRIDE`] records with flags 0. `records`: `stride` `f64` each, E123 first
+/// (e.g. [`reconstruct`]'s output with stride 14, or plain E123 with stride 9). Registering twice
+/// equals registering once at the later instant: the raw series is never lost.
+#[wasm_bindgen(js_name = registerSeries)]
+pub fn register_series(records: &[f64], stride: usize, index: usize) -> Result<Vec<f64>, JsError> {
+    let att = series(records, stride)?;
+    check_index("index", index, att.len())?;
+    let mut reg = vec![E123::IDENTITY; att.len()];
+    register_at(&att, index, &mut reg);
+    let mut out = vec![0.0; att.len() * RECON_STRIDE];
+    for (rec, e) in out.chunks_exact_mut(RECON_STRIDE).zip(&reg) {
+        put_attitude(rec, e);
+    }
+    Ok(out)
+}
+
+/// Relative attitude from sample `i` to sample `j`: E_i^T E_j (the sensor at j in the frame of the
+/// sensor at i), as one [`RECON_STRIDE`] record. Same `records`/`stride` as [`register_series`].
+#[wasm_bindgen(js_name = relativeAttitude)]
+pub fn relative_attitude(records: &[f64], stride: usize, i: usize, j: usize) -> Result<Vec<f64>, JsError> {
+    let att = series(records, stride)?;
+    check_index("from", i, att.len())?;
+    check_index("to", j, att.len())?;
+    let mut out = vec![0.0; RECON_STRIDE];
+    put_attitude(&mut out, &relative(&att, i, j));
+    Ok(out)
+}
+
+/// Streaming reconstruction over buffers in WASM memory (no allocation per call): JS writes up to
+/// `capacity` samples of 7 `f64` (t, gx gy gz, ax ay az) at [`input_ptr`](Self::input_ptr), calls
+/// [`step`](Self::step), and reads 9 `f64` of E123 (column-major) per sample at
+/// [`output_ptr`](Self::output_ptr) and one flag byte per sample at [`flags_ptr`](Self::flags_ptr).
+/// The attitudes are not registered (gyro mode starts at the identity; 6d at the levelled
+/// attitude). Offline bias needs the whole recording, so it is batch only. JS must call `free()`.
+#[wasm_bindgen]
+pub struct StreamReconstructor {
+    recon: Reconstructor,
+    input: Vec<Sample>,
+    output: Vec<E123>,
+    flags: Vec<u8>,
+}
+
+#[wasm_bindgen]
+impl StreamReconstructor {
+    /// A reconstructor at its start state with buffers for `capacity` (>= 1) samples, allocated
+    /// once here. Names as in [`reconstruct`]; `offline` is refused.
+    #[wasm_bindgen(constructor)]
+    pub fn new(mode: &str, bias: &str, rodrigues: &str, capacity: usize) -> Result<StreamReconstructor, JsError> {
+        let params = params_from(mode, bias, rodrigues)?;
+        if params.bias == BiasMode::Offline {
+            return Err(JsError::new(
+                "StreamReconstructor: bias 'offline' needs the whole recording: use reconstruct()",
+            ));
+        }
+        if capacity == 0 || capacity > (1 << 24) {
+            return Err(JsError::new("StreamReconstructor: capacity must be 1 ..= 16777216 samples"));
+        }
+        let zero = Sample { time_s: 0.0, gyro_rad_s: [0.0; 3], acc_m_s2: [0.0; 3] };
+        Ok(StreamReconstructor {
+            recon: Reconstructor::new(params),
+            input: vec![zero; capacity],
+            output: vec![E123::IDENTITY; capacity],
+            flags: vec![0; capacity],
+        })
+    }
+
+    /// Buffer size in samples.
+    pub fn capacity(&self) -> usize {
+        self.input.len()
+    }
+
+    /// Byte address of the input samples (7 `f64` each, 8-aligned).
+    #[wasm_bindgen(js_name = inputPtr)]
+    pub fn input_ptr(&mut self) -> usize {
+        self.input.as_mut_ptr() as usize
+    }
+
+    /// Byte address of the output attitudes (9 `f64` each, column-major).
+    #[wasm_bindgen(js_name = outputPtr)]
+    pub fn output_ptr(&self) -> usize {
+        self.output.as_ptr() as usize
+    }
+
+    /// Byte address of the output flags (1 byte each).
+    #[wasm_bindgen(js_name = flagsPtr)]
+    pub fn flags_ptr(&self) -> usize {
+        self.flags.as_ptr() as usize
+    }
+
+    /// Steps the first `n` input samples; returns `n`. Errors if `n > capacity`, or at the first
+    /// bad sample (`sample N: …`, N counted over the whole stream): the samples before it are
+    /// consumed and their outputs written; the bad one leaves the state unchanged.
+    pub fn step(&mut self, n: usize) -> Result<usize, JsError> {
+        if n > self.input.len() {
+            return Err(JsError::new("StreamReconstructor.step: n exceeds the capacity"));
+        }
+        self.recon
+            .step_many(&self.input[..n], &mut self.output[..n], &mut self.flags[..n])
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(n)
+    }
+
+    /// Samples accepted so far.
+    pub fn count(&self) -> f64 {
+        self.recon.state().count as f64
+    }
+
+    /// Back to the start state (same params); the buffers stay.
+    pub fn reset(&mut self) {
+        self.recon = Reconstructor::new(*self.recon.params());
+    }
 }

@@ -260,7 +260,9 @@ fn stream_vectors_into_a_small_buffer() {
 #[test]
 fn vector_files_use_the_format() {
     // hex is lowercase pairs and `-` is the only empty marker
-    for name in ["crc16.tsv", "cobs.tsv", "sample.tsv", "compact.tsv", "info.tsv", "event.tsv", "stream.tsv"] {
+    for name in
+        ["crc16.tsv", "cobs.tsv", "sample.tsv", "compact.tsv", "info.tsv", "event.tsv", "stream.tsv", "reconstruct.tsv"]
+    {
         for row in vectors(name) {
             for (col, v) in &row.fields {
                 if col.ends_with("_hex") {

@@ -12,6 +12,7 @@ interface Command {
 /** Commands load on demand, so one command's dependencies never slow another. */
 const commands: Record<string, () => Promise<Command>> = {
   decode: () => import('./decode.ts'),
+  reconstruct: () => import('./reconstruct.ts'),
 };
 
 async function usage(): Promise<string> {

@@ -1,9 +1,17 @@
 // Loads the WebAssembly build of core-wasm. The only file that imports the generated
 // bindings (web/src/gyro/wasm/, written by `node web/tools/build-wasm.mjs`).
 /// <reference path="./assets.d.ts" />
-import init, { initSync, StreamDecoder, type InitOutput } from './wasm/pitatto_core.js';
+import init, {
+  initSync,
+  reconstruct as coreReconstruct,
+  registerSeries as coreRegisterSeries,
+  relativeAttitude as coreRelativeAttitude,
+  StreamDecoder,
+  StreamReconstructor,
+  type InitOutput,
+} from './wasm/pitatto_core.js';
 
-export { StreamDecoder };
+export { StreamDecoder, StreamReconstructor, coreReconstruct, coreRegisterSeries, coreRelativeAttitude };
 
 let _core: InitOutput | null = null;
 let _loading: Promise<void> | null = null;

@@ -2,3 +2,12 @@
 export { loadCore, loadCoreSync, coreLoaded } from './core.ts';
 export { FrameStream, statusFlags } from './stream.ts';
 export type { Frame, SampleFrame, InfoFrame, EventFrame, SensorModel, EventKind, StatusFlag, LinkStats } from './stream.ts';
+export {
+  reconstruct, registerAt, relativeAttitude, indexAtTime, ReconstructError,
+  RECORD_STRIDE, RECORD_QUAT, RECORD_FLAGS, reconFlags, RECONSTRUCT_MODES, BIAS_MODES, RODRIGUES_VARIANTS,
+} from './reconstruct.ts';
+export type { ReconstructMode, BiasMode, ReconstructOptions } from './reconstruct.ts';
+export { AttitudeStream, STREAM_SAMPLE_STRIDE } from './attitude-stream.ts';
+export type { AttitudeStreamOptions } from './attitude-stream.ts';
+export { rodriguesStep, orthonormalise, integrateGyro, GAP_MAX_S, ORTH_EVERY } from './rodrigues.ts';
+export type { RodriguesVariant } from './rodrigues.ts';

@@ -1,0 +1,378 @@
+//! `npm run bench -- accuracy [DIR]`: every reconstruction mode on the BROAD trials, with the plain and
+//! VQF baselines side by side, one metric code for all. Run through web/tools/bench.mjs, which also runs
+//! VQF (PyPI `vqf`) in its own venv and passes `--vqf DIR`; alone:
+//!   cargo run --release --example accuracy -- [DIR] [--vqf DIR] [--modes a,b,..]
+//! DIR holds the trials as .csv or .csv.gz (BROAD: Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0).
+//!
+//! Metrics, per trial and as means over trials:
+//! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
+//!   ends); error angle between estimated and reference relative rotation R(t0)^T R(t0+W), mean over instants, deg.
+//!   W60h: the heading part of that error (about the reference's vertical).
+//! - tot, inc: start the estimate from the reference at the first valid sample; RMS over moving valid samples of the
+//!   total error angle and of the inclination error 2 acos sqrt(w^2 + z^2) of q_est q_ref^-1, deg.
+//! - inc_hf: inclination RMS after removing only the constant heading offset over the last second of the initial
+//!   rest (the heading-free alignment).
+//! - tune / check: the same means over the even-numbered and the odd-numbered trials; the 6d parameters were set on
+//!   the even half, so the odd half shows whether they generalise.
+#![allow(clippy::needless_range_loop)]
+use pitatto_core::attitude::{Quat, Rodrigues};
+use pitatto_core::reconstruct::{reconstruct, BiasMode, Mode, Params, Sample};
+use std::io::Read;
+
+struct Trial {
+    name: String,
+    t: Vec<f64>,
+    samples: Vec<Sample>,
+    qref: Vec<Option<Quat>>,
+    moving: Vec<bool>,
+}
+
+fn read_text(path: &str) -> String {
+    if path.ends_with(".gz") {
+        let out = std::process::Command::new("gzip").arg("-dc").arg(path).output().expect("run gzip -dc");
+        assert!(out.status.success(), "gzip -dc {path} failed");
+        String::from_utf8(out.stdout).expect("utf8")
+    } else {
+        let mut s = String::new();
+        std::fs::File::open(path).expect("open").read_to_string(&mut s).expect("read");
+        s
+    }
+}
+
+fn load(path: &str) -> Trial {
+    let text = read_text(path);
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |n: &str| head.iter().position(|h| h.trim() == n).unwrap_or_else(|| panic!("{path}: no column {n}"));
+    let ids: Vec<usize> =
+        ["t", "gx", "gy", "gz", "ax", "ay", "az", "qw", "qx", "qy", "qz", "moving"].iter().map(|n| col(n)).collect();
+    let mut tr = Trial { name: String::new(), t: vec![], samples: vec![], qref: vec![], moving: vec![] };
+    let mut f = vec![0.0; head.len()];
+    for line in lines {
+        if line.is_empty() {
+            continue;
+        }
+        for (i, v) in line.split(',').enumerate() {
+            f[i] = if v == "nan" { f64::NAN } else { v.parse().unwrap_or(f64::NAN) };
+        }
+        let g = |k: usize| f[ids[k]];
+        tr.t.push(g(0));
+        tr.samples.push(Sample { time_s: g(0), gyro_rad_s: [g(1), g(2), g(3)], acc_m_s2: [g(4), g(5), g(6)] });
+        let q = Quat { w: g(7), x: g(8), y: g(9), z: g(10) };
+        tr.qref.push(if q.w.is_finite() { Some(q.normalised()) } else { None });
+        tr.moving.push(g(11) > 0.5);
+    }
+    let base = path.rsplit('/').next().unwrap();
+    tr.name = base.trim_end_matches(".gz").trim_end_matches(".csv").to_string();
+    tr
+}
+
+fn load_quats(path: &str) -> Vec<Quat> {
+    read_text(path)
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            Quat { w: v[0], x: v[1], y: v[2], z: v[3] }
+        })
+        .collect()
+}
+
+fn deg(x: f64) -> f64 {
+    x.to_degrees()
+}
+
+/// Heading (about z) and inclination angles (rad) of a reference-frame error quaternion.
+fn split(e: Quat) -> (f64, f64) {
+    let (w, z) = if e.w < 0.0 { (-e.w, -e.z) } else { (e.w, e.z) };
+    let inc = 2.0 * (w * w + z * z).sqrt().min(1.0).acos();
+    let head = 2.0 * z.atan2(w);
+    (head.abs(), inc)
+}
+
+struct Metrics {
+    w10: f64,
+    w10h: f64,
+    w60: f64,
+    w60h: f64,
+    tot: f64,
+    inc: f64,
+    inc_hf: f64,
+}
+
+fn window(tr: &Trial, q: &[Quat], w_s: f64) -> (f64, f64) {
+    let n = tr.t.len();
+    let mut dts: Vec<f64> = tr.t.windows(2).map(|w| w[1] - w[0]).collect();
+    dts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let fs = 1.0 / dts[dts.len() / 2];
+    let nw = (w_s * fs).round() as usize;
+    let fm = tr.moving.iter().position(|&m| m).unwrap_or(n);
+    let (mut sum, mut sumh, mut cnt) = (0.0, 0.0, 0usize);
+    let mut k = 0usize;
+    loop {
+        let i0 = (fm as f64 + k as f64 * fs).round() as usize;
+        k += 1;
+        let i1 = i0 + nw;
+        if i1 >= n {
+            break;
+        }
+        if !tr.moving[i0] {
+            continue;
+        }
+        let (Some(r0), Some(r1)) = (tr.qref[i0], tr.qref[i1]) else { continue };
+        let re = q[i0].conj().mul(q[i1]);
+        let rr = r0.conj().mul(r1);
+        let e = rr.conj().mul(re); // sensor frame at t0+W
+        sum += e.angle();
+        // heading part: the error expressed in the reference frame at t0+W
+        let ew = r1.mul(e).mul(r1.conj());
+        sumh += split(ew).0;
+        cnt += 1;
+    }
+    (deg(sum / cnt as f64), deg(sumh / cnt as f64))
+}
+
+fn whole(tr: &Trial, q: &[Quat], heading_only: bool) -> (f64, f64) {
+    let a = if heading_only {
+        let fm = tr.moving.iter().position(|&m| m).unwrap_or(tr.t.len());
+        let fs = 285.714;
+        let from = fm.saturating_sub(fs as usize);
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for i in from..fm {
+            if let Some(r) = tr.qref[i] {
+                let e = r.mul(q[i].conj());
+                let h = 2.0 * e.z.atan2(e.w);
+                sx += h.cos();
+                sy += h.sin();
+            }
+        }
+        let h = sy.atan2(sx);
+        Quat { w: (0.5 * h).cos(), x: 0.0, y: 0.0, z: (0.5 * h).sin() }
+    } else {
+        let iv = tr.qref.iter().position(|r| r.is_some()).unwrap();
+        tr.qref[iv].unwrap().mul(q[iv].conj())
+    };
+    let (mut st, mut si, mut n) = (0.0, 0.0, 0usize);
+    for i in 0..q.len() {
+        if !tr.moving[i] {
+            continue;
+        }
+        let Some(r) = tr.qref[i] else { continue };
+        let e = a.mul(q[i]).mul(r.conj());
+        let t = e.angle();
+        let (_, inc) = split(e);
+        st += t * t;
+        si += inc * inc;
+        n += 1;
+    }
+    (deg((st / n as f64).sqrt()), deg((si / n as f64).sqrt()))
+}
+
+fn metrics(tr: &Trial, q: &[Quat]) -> Metrics {
+    let (w10, w10h) = window(tr, q, 10.0);
+    let (w60, w60h) = window(tr, q, 60.0);
+    let (tot, inc) = whole(tr, q, false);
+    let (_, inc_hf) = whole(tr, q, true);
+    Metrics { w10, w10h, w60, w60h, tot, inc, inc_hf }
+}
+
+fn mode_params(name: &str, base: &Params) -> Option<Params> {
+    let mut p = *base;
+    let parts: Vec<&str> = name.split('-').collect();
+    match parts[0] {
+        "gyro" => {
+            p.mode = Mode::Gyro;
+            p.rodrigues = if parts[1] == "onesine" { Rodrigues::OneSine } else { Rodrigues::Exact };
+            p.bias = bias(parts[2]);
+        }
+        "6d" => {
+            p.mode = Mode::SixD;
+            p.bias = if parts.len() > 1 { bias(parts[1]) } else { BiasMode::Auto };
+        }
+        _ => return None,
+    }
+    Some(p)
+}
+
+fn bias(s: &str) -> BiasMode {
+    match s {
+        "none" => BiasMode::None,
+        "start" => BiasMode::Start,
+        "auto" => BiasMode::Auto,
+        "offline" => BiasMode::Offline,
+        _ => panic!("bias {s}"),
+    }
+}
+
+fn run_mode(mode: &str, tr: &Trial, base: &Params, vqf: &str) -> Vec<Quat> {
+    if let Some(tag) = mode.strip_prefix("vqf-") {
+        return load_quats(&format!("{vqf}/{}.{tag}.csv", tr.name));
+    }
+    let mut out = Vec::new();
+    if mode == "plain" {
+        // exact integration after removing the mean gyro of the first 5 s of rest
+        let (mut b, mut n) = ([0.0; 3], 0.0);
+        for s in tr.samples.iter().filter(|s| s.time_s < tr.t[0] + 5.0) {
+            for i in 0..3 {
+                b[i] += s.gyro_rad_s[i];
+            }
+            n += 1.0;
+        }
+        let ss: Vec<Sample> = tr
+            .samples
+            .iter()
+            .map(|s| Sample {
+                gyro_rad_s: [s.gyro_rad_s[0] - b[0] / n, s.gyro_rad_s[1] - b[1] / n, s.gyro_rad_s[2] - b[2] / n],
+                ..*s
+            })
+            .collect();
+        let p = Params { mode: Mode::Gyro, bias: BiasMode::None, rodrigues: Rodrigues::Exact, ..*base };
+        reconstruct(&p, &ss, &mut out).expect("plain");
+    } else {
+        let p = mode_params(mode, base).unwrap_or_else(|| panic!("unknown mode {mode}"));
+        reconstruct(&p, &tr.samples, &mut out).expect("reconstruct");
+    }
+    out.iter().map(|e| e.to_quat()).collect()
+}
+
+fn usage_exit(message: &str) -> ! {
+    eprintln!("accuracy: {message}");
+    eprintln!("usage: accuracy [DIR] [--vqf DIR] [--modes a,b,..]   (DIR: the BROAD trials, .csv or .csv.gz)");
+    std::process::exit(2);
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mut data: Option<String> = None;
+    let mut vqf: Option<String> = None;
+    let mut modes: Vec<String> = [
+        "plain",
+        "gyro-exact-none",
+        "gyro-exact-start",
+        "gyro-exact-auto",
+        "gyro-exact-offline",
+        "gyro-onesine-none",
+        "gyro-onesine-start",
+        "gyro-onesine-auto",
+        "gyro-onesine-offline",
+        "6d",
+        "6d-offline",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--vqf" => vqf = Some(args.next().unwrap_or_else(|| usage_exit("--vqf needs a folder"))),
+            "--modes" => {
+                modes = args.next().unwrap_or_else(|| usage_exit("--modes needs a list")).split(',').map(String::from).collect()
+            }
+            _ if a.starts_with('-') => usage_exit(&format!("unknown option '{a}'")),
+            _ if data.is_none() => data = Some(a),
+            _ => usage_exit(&format!("one data folder only (got '{a}' too)")),
+        }
+    }
+    let Some(data) = data else { usage_exit("name the folder of BROAD trials") };
+    if vqf.is_some() {
+        modes.push("vqf-online".into());
+        modes.push("vqf-offline".into());
+    }
+    let vqf = vqf.unwrap_or_default();
+    for m in &modes {
+        if !m.starts_with("vqf-") && m != "plain" && mode_params(m, &Params::default()).is_none() {
+            usage_exit(&format!("unknown mode '{m}'"));
+        }
+    }
+    let mut files: Vec<String> = match std::fs::read_dir(&data) {
+        Ok(dir) => dir
+            .filter_map(|e| e.ok().map(|e| e.path().to_string_lossy().to_string()))
+            .filter(|p| p.ends_with(".csv") || p.ends_with(".csv.gz"))
+            .collect(),
+        Err(e) => usage_exit(&format!("cannot read '{data}': {e}")),
+    };
+    files.sort();
+    if files.is_empty() {
+        usage_exit(&format!("no .csv or .csv.gz trials in '{data}'"));
+    }
+    let base = Params::default();
+    let trials: Vec<Trial> = files.iter().map(|f| load(f)).collect();
+    println!("BROAD (Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0): {} trials from {data}", trials.len());
+    let mut per: Vec<(String, Vec<Metrics>)> = Vec::new();
+    for m in &modes {
+        let ms: Vec<Metrics> = trials.iter().map(|t| metrics(t, &run_mode(m, t, &base, &vqf))).collect();
+        per.push((m.clone(), ms));
+    }
+    let mean = |ms: &[Metrics], f: &dyn Fn(&Metrics) -> f64, sel: &dyn Fn(usize) -> bool| {
+        let v: Vec<f64> = ms.iter().enumerate().filter(|(i, _)| sel(*i)).map(|(_, x)| f(x)).collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let all = |_: usize| true;
+    let tune = |i: usize| i % 2 == 0;
+    let check = |i: usize| i % 2 == 1;
+    for (m, ms) in &per {
+        println!("\n## {m}\n{:40} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}", "trial", "W10", "W10h", "W60", "W60h", "tot", "inc", "inc_hf");
+        for (t, x) in trials.iter().zip(ms) {
+            println!(
+                "{:40} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2}",
+                t.name, x.w10, x.w10h, x.w60, x.w60h, x.tot, x.inc, x.inc_hf
+            );
+        }
+        println!(
+            "{:40} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2}",
+            "mean",
+            mean(ms, &|x| x.w10, &all),
+            mean(ms, &|x| x.w10h, &all),
+            mean(ms, &|x| x.w60, &all),
+            mean(ms, &|x| x.w60h, &all),
+            mean(ms, &|x| x.tot, &all),
+            mean(ms, &|x| x.inc, &all),
+            mean(ms, &|x| x.inc_hf, &all),
+        );
+    }
+    println!("\n## means over {} trials (deg); tune = even trials, check = odd trials", trials.len());
+    println!("{:24} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | tune W10 W60 inc | check W10 W60 inc", "mode", "W10", "W60", "W60h", "tot", "inc", "inc_hf");
+    for (m, ms) in &per {
+        println!(
+            "{:24} {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2} | {:5.2} {:5.2} {:5.2} | {:5.2} {:5.2} {:5.2}",
+            m,
+            mean(ms, &|x| x.w10, &all),
+            mean(ms, &|x| x.w60, &all),
+            mean(ms, &|x| x.w60h, &all),
+            mean(ms, &|x| x.tot, &all),
+            mean(ms, &|x| x.inc, &all),
+            mean(ms, &|x| x.inc_hf, &all),
+            mean(ms, &|x| x.w10, &tune),
+            mean(ms, &|x| x.w60, &tune),
+            mean(ms, &|x| x.inc, &tune),
+            mean(ms, &|x| x.w10, &check),
+            mean(ms, &|x| x.w60, &check),
+            mean(ms, &|x| x.inc, &check),
+        );
+    }
+    // The targets, judged on this run's own baselines.
+    let get = |name: &str| per.iter().find(|(m, _)| m == name).map(|(_, ms)| ms);
+    let m = |name: &str, f: &dyn Fn(&Metrics) -> f64| get(name).map(|ms| mean(ms, f, &all));
+    let w10 = |x: &Metrics| x.w10;
+    let w60 = |x: &Metrics| x.w60;
+    let inc = |x: &Metrics| x.inc;
+    println!("\n## targets (from this run)");
+    let verdict = |what: &str, value: Option<f64>, limit: Option<f64>| {
+        if let (Some(v), Some(l)) = (value, limit) {
+            println!("{:60} {:7.3} <= {:7.3}  {}", what, v, l, if v <= l + 1e-9 { "met" } else { "NOT met" });
+        }
+    };
+    for b in ["none", "start", "auto", "offline"] {
+        for r in ["exact", "onesine"] {
+            let name = format!("gyro-{r}-{b}");
+            verdict(&format!("{name} W10 <= plain"), m(&name, &w10), m("plain", &w10));
+            verdict(&format!("{name} W60 <= plain"), m(&name, &w60), m("plain", &w60));
+        }
+        let (e, o) = (format!("gyro-exact-{b}"), format!("gyro-onesine-{b}"));
+        verdict(&format!("{o} W60 - exact <= 0.05"), m(&o, &w60).zip(m(&e, &w60)).map(|(a, b)| a - b), Some(0.05));
+    }
+    verdict("6d W10 <= 0.9 x VQF online", m("6d", &w10), m("vqf-online", &w10).map(|v| 0.9 * v));
+    verdict("6d W60 <= VQF online", m("6d", &w60), m("vqf-online", &w60));
+    verdict("6d inclination RMS <= 0.65", m("6d", &inc), Some(0.65));
+    verdict("6d-offline W60 <= 0.9 x VQF offline", m("6d-offline", &w60), m("vqf-offline", &w60).map(|v| 0.9 * v));
+    verdict("6d-offline inclination RMS <= 0.5", m("6d-offline", &inc), Some(0.5));
+}

@@ -1,0 +1,88 @@
+// `npm run bench -- <name> [args]`: the benchmarks. Each prints its figures; none asserts a time.
+//   accuracy [DIR]   reconstruction error on the BROAD trials, with plain integration and VQF side by side
+//   core             reconstruction throughput: WASM in Node, native Rust, plain TypeScript
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { homedir, tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { root, web, ensureNpm, ensureRust, buildWasm, SetupError } from './setup.mjs';
+
+/** Where BROAD is looked for when no folder is given: beside the checkout, as on the team's machines. */
+const DEFAULT_BROAD = resolve(root, '..', 'shared', 'data', 'broad');
+const VQF_VENV = join(homedir(), '.cache', 'pitatto', 'vqf-venv');
+const VQF_PACKAGES = ['vqf==2.1.2', 'numpy'];
+
+function say(message) {
+  process.stderr.write(`[bench] ${message}\n`);
+}
+
+function runOrFail(cmd, args, what, opts = {}) {
+  const r = spawnSync(cmd, args, { stdio: ['ignore', 'inherit', 'inherit'], ...opts });
+  if (r.error?.code === 'ENOENT') throw new SetupError(`${what}: '${cmd}' is not installed`);
+  if (r.status !== 0) throw new SetupError(`${what} failed (exit ${r.status})`);
+}
+
+/** VQF from PyPI, in a venv of its own so nothing touches the system Python. */
+function ensureVqf() {
+  const python = join(VQF_VENV, 'bin', 'python');
+  const probe = spawnSync(python, ['-c', 'import vqf, numpy'], { stdio: 'ignore' });
+  if (probe.status === 0) {
+    say(`VQF venv: present (${VQF_VENV})`);
+    return python;
+  }
+  say(`VQF venv: creating ${VQF_VENV} with ${VQF_PACKAGES.join(', ')}`);
+  runOrFail('python3', ['-m', 'venv', VQF_VENV], 'python3 -m venv');
+  runOrFail(join(VQF_VENV, 'bin', 'pip'), ['install', '--quiet', ...VQF_PACKAGES], 'pip install vqf');
+  return python;
+}
+
+function accuracy(args) {
+  const dir = args.find((a) => !a.startsWith('-')) ?? (existsSync(DEFAULT_BROAD) ? DEFAULT_BROAD : null);
+  if (!dir) {
+    throw new SetupError(
+      'name the folder of BROAD trials: npm run bench -- accuracy DIR. BROAD is the Berlin Robust Orientation ' +
+        'Estimation Assessment Dataset (Laidig et al., Data 2021, CC BY 4.0), from the dlaidig/broad repository; ' +
+        'convert each trial to CSV with columns t,gx,gy,gz,ax,ay,az,qw,qx,qy,qz,moving (see README.md).',
+    );
+  }
+  if (!existsSync(dir)) throw new SetupError(`no such folder: ${dir}`);
+  ensureRust();
+  const python = ensureVqf();
+  const out = mkdtempSync(join(tmpdir(), 'pitatto-vqf-'));
+  try {
+    say(`VQF online and offline on ${dir}`);
+    runOrFail(python, [join(web, 'bench', 'vqf_baseline.py'), dir, out], 'the VQF baseline');
+    say('reconstruction, every mode (cargo run --release --example accuracy)');
+    runOrFail('cargo', ['run', '--quiet', '--release', '--example', 'accuracy', '--', dir, '--vqf', out], 'the accuracy bench', {
+      cwd: join(root, 'core-wasm'),
+    });
+  } finally {
+    rmSync(out, { recursive: true, force: true });
+  }
+}
+
+function core(args) {
+  ensureNpm();
+  ensureRust();
+  buildWasm();
+  const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
+  runOrFail('node', ['--import', tsx, join(web, 'bench', 'core.ts'), ...args], 'the core bench', { cwd: web });
+}
+
+const benches = { accuracy, core };
+
+const [name, ...args] = process.argv.slice(2);
+if (!name || !Object.hasOwn(benches, name)) {
+  process.stderr.write(
+    `pitatto: bench: ${name ? `unknown benchmark '${name}'` : 'name a benchmark'} (known: ${Object.keys(benches).join(', ')})\n`,
+  );
+  process.exit(2);
+}
+try {
+  benches[name](args);
+} catch (err) {
+  if (!(err instanceof SetupError)) throw err;
+  process.stderr.write(`pitatto: bench ${name}: ${err.message}\n`);
+  process.exit(1);
+}
