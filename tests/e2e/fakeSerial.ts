@@ -125,3 +125,9 @@ export function installFakeSerial(cfg: FakeSerialConfig): void {
 export function removeWebSerial(): void {
   delete (Navigator.prototype as unknown as { serial?: unknown }).serial;
 }
+
+/** Runs in the page: removes Web Serial and Web Bluetooth, as in Safari on iPhone and iPad. */
+export function removeDeviceApis(): void {
+  delete (Navigator.prototype as unknown as { serial?: unknown }).serial;
+  delete (Navigator.prototype as unknown as { bluetooth?: unknown }).bluetooth;
+}

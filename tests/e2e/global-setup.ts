@@ -10,6 +10,7 @@ import {
   SHOTS_DIR,
   expectedPath,
   recordingPath,
+  walkSamplesPath,
   type CliTotals,
   type Expected,
   type RecordingName,
@@ -117,12 +118,17 @@ function writeRecording(name: RecordingName, bytes: Uint8Array): CliFrame[] {
 export default function globalSetup(): void {
   mkdirSync(DATA_DIR, { recursive: true });
   mkdirSync(SHOTS_DIR, { recursive: true });
-  // `npm test` has built the virtual sensor already; a bare `npx playwright test` may not have
-  if (!existsSync(SIM)) run('make', ['-s', '-C', join(REPO_ROOT, 'firmware'), 'sim'], REPO_ROOT, 'building the virtual sensor');
+  // incremental: the demo device (web/tools/build-demo.mjs, run by the page's build) compiles the
+  // same firmware sources, so the sim must be current for the demo spec to compare the two
+  run('make', ['-s', '-C', join(REPO_ROOT, 'firmware'), 'sim'], REPO_ROOT, 'building the virtual sensor');
+  if (!existsSync(SIM)) throw new Error(`[e2e setup] ${SIM} was not built`);
 
   const walk = new Uint8Array(run(SIM, ['--scenario', SCENARIO, '--seconds', String(SECONDS)], REPO_ROOT, 'the virtual sensor').stdout);
   if (walk.length === 0) throw new Error('[e2e setup] the virtual sensor wrote no bytes');
   const frames = writeRecording('walk-twist', walk);
+  // every sample's E123, by the CLI: the demo device (the same virtual sensor in WebAssembly) must match
+  const walkE123 = frames.filter((f) => f.type === 'sample').map((f) => f.e123!);
+  writeFileSync(walkSamplesPath(), `${JSON.stringify(walkE123)}\n`);
 
   // each segment's sample time: the clean recording has one frame per delimited segment, so the
   // CLI's frames map onto the segments in order

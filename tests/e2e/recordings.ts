@@ -56,6 +56,15 @@ export function expectedPath(name: RecordingName): string {
   return join(DATA_DIR, `${name}.expected.json`);
 }
 
+/** Every sample's E123 in the walk-twist recording, by the CLI (written by global-setup.ts). */
+export function walkSamplesPath(): string {
+  return join(DATA_DIR, 'walk-twist.samples.json');
+}
+
+export function walkSamplesE123(): number[][] {
+  return JSON.parse(readFileSync(walkSamplesPath(), 'utf8')) as number[][];
+}
+
 /** A recording and its oracle; throws when global setup has not written them. */
 export function recording(name: RecordingName): Recording {
   const path = recordingPath(name);

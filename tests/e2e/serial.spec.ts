@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { installFakeSerial, type FakeSerialConfig, type FakeSerialState } from './fakeSerial.ts';
-import { openPage, readHook, watchErrors } from './helpers.ts';
+import { openPage, pixelStats, readHook, watchErrors } from './helpers.ts';
 import { SHOTS_DIR, maxAbsDiff, recording } from './recordings.ts';
 
 /** Reads of at most 64 bytes: they cut frames anywhere. The pace follows the baud rate. */
@@ -39,17 +39,28 @@ test('connects at the chosen baud rate, decodes every byte, and an unplug shows 
   await expect(page.locator('#disconnect')).toBeEnabled();
 
   // every byte arrives in small chunks; the page decodes all of them as the CLI does
-  await page.waitForFunction((n) => window.__pitatto!.samples() === n, walk.expected.totals.samples, { timeout: 30_000 });
+  // (the walk ends with an info frame after its last sample: wait for the bytes, not the samples)
+  await page.waitForFunction((n) => window.__pitatto!.stats().bytes === n, walk.expected.totals.bytes, { timeout: 30_000 });
   const port = await portState(page);
   expect(port.delivered).toBe(port.total);
   const hook = await readHook(page);
   expect(hook.stats.bytes).toBe(walk.expected.totals.bytes);
   expect(hook.stats.frames).toBe(walk.expected.totals.frames);
+  expect(hook.samples).toBe(walk.expected.totals.samples);
   expect(hook.stats.lost).toBe(0);
   expect(hook.stats.crcErrors).toBe(0);
   expect(maxAbsDiff(hook.lastE123!, walk.expected.lastE123!)).toBeLessThanOrEqual(1e-6);
   await expect(page.locator('[data-field="samples"]')).toHaveText(String(walk.expected.totals.samples));
   await page.screenshot({ path: join(SHOTS_DIR, 'serial-connected.png') });
+  // the live plots hold the last 10 s of device time: the whole 10 s walk
+  await page.waitForFunction((n) => window.__pitatto!.plotPoints() === n, walk.expected.totals.samples);
+  const plots = page.locator('#plots');
+  await expect(plots.locator('canvas')).toHaveCount(2);
+  await expect(plots.locator('[data-plot="gyro"] .u-legend')).toContainText('x: about the leg (e1)');
+  await expect(plots.locator('[data-plot="angles"] .u-legend')).toContainText('roll about the leg (e1)');
+  const plotShot = await plots.locator('[data-plot="gyro"] canvas').screenshot({ path: join(SHOTS_DIR, 'plots-gyro.png') });
+  const px = await pixelStats(page, plotShot);
+  expect(px.red, 'the heavy red line: the rate about the leg').toBeGreaterThan(px.green);
 
   // the cable comes out
   await page.evaluate(() => (window as unknown as { __fakeSerial: { unplug(): void } }).__fakeSerial.unplug());
@@ -65,9 +76,14 @@ test('connects at the chosen baud rate, decodes every byte, and an unplug shows 
   expect((await portState(page)).calls.at(-1), 'the page closes the port it lost').toBe('close');
   // the last attitude stays on screen
   expect((await readHook(page)).lastE123).toEqual(hook.lastE123);
-  // the banner can be dismissed
-  await page.locator('#banner-close').click();
+  // one click reconnects (the chooser again: a serial port that went away is a new port), same baud rate
+  await expect(page.locator('#banner-action')).toHaveText('Reconnect');
+  await page.locator('#banner-action').click();
+  await expect(page.locator('#connection')).toHaveAttribute('data-state', 'connected');
   await expect(banner).toBeHidden();
+  expect((await portState(page)).calls.slice(-2)).toEqual(['requestPort', 'open 230400']);
+  await page.locator('#disconnect').click();
+  await expect(page.locator('#connection')).toHaveAttribute('data-state', 'idle');
   expect(errors).toEqual([]);
 });
 
@@ -90,6 +106,32 @@ test('Disconnect stops reading and closes the port', async ({ page }) => {
   expect(shown).toBeLessThan(walk.expected.totals.samples);
   await expect(page.locator('#connect')).toBeEnabled();
   await expect(page.locator('#baud')).toBeEnabled();
+  expect(errors).toEqual([]);
+});
+
+test('garbage on the line: the counters rise, a banner says so, the view keeps the last good attitude', async ({ page }) => {
+  const rec = recording('good-then-noise');
+  const errors = watchErrors(page);
+  await page.addInitScript(installFakeSerial, { bytes_b64: readFileSync(rec.path).toString('base64'), ...CHUNKING });
+  await openPage(page);
+  await page.locator('#connect').click();
+  await expect(page.locator('#connection')).toHaveAttribute('data-state', 'connected');
+  const banner = page.locator('#banner');
+  await expect(banner).toContainText('damaged data', { timeout: 15_000 });
+  await expect(banner).toHaveAttribute('data-tone', 'error');
+  await page.waitForFunction((n) => window.__pitatto!.stats().resyncs >= n, rec.expected.totals.resyncs, { timeout: 15_000 });
+  await page.screenshot({ path: join(SHOTS_DIR, 'serial-garbage.png') });
+  const hook = await readHook(page);
+  // exactly what `cli decode` counted on the same bytes, and the last good attitude on screen
+  expect(hook.stats.resyncs).toBe(rec.expected.totals.resyncs);
+  expect(hook.stats.crcErrors).toBe(rec.expected.totals.crc_errors);
+  expect(hook.samples).toBe(rec.expected.totals.samples);
+  expect(maxAbsDiff(hook.lastE123!, rec.expected.lastE123!)).toBeLessThanOrEqual(1e-6);
+  await expect(page.locator('[data-field="resyncs"]')).toHaveText(String(rec.expected.totals.resyncs));
+  // the link itself is still up: the noise is the device's, not a disconnect
+  await expect(page.locator('#connection')).toHaveAttribute('data-state', 'connected');
+  // when the damage stops, the banner goes
+  await expect(banner).toBeHidden({ timeout: 5_000 });
   expect(errors).toEqual([]);
 });
 

@@ -4,7 +4,7 @@ import { spawn } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { root, web, run, ensureNpm, ensureRust, buildFirmwareHost, SetupError } from './setup.mjs';
+import { root, web, run, ensureApt, ensureNpm, ensureRust, buildFirmwareHost, SetupError, START_APT_PACKAGES } from './setup.mjs';
 
 /** Runs a setup step with its progress lines shown only when it did work or failed. */
 function quietly(step) {
@@ -47,8 +47,18 @@ const commands = {
     // tsx by absolute URL: the user's working directory need not see web/node_modules
     exec: ['node', '--import', pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href, join(web, 'cli', 'main.ts')],
   },
+  bridge: {
+    setup: () => quietly(() => {
+      ensureWasm();
+      buildFirmwareHost();
+    }),
+    exec: ['node', '--import', pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href, join(web, 'server', 'bridge.ts')],
+  },
   build: {
-    setup: () => quietly(ensureWasm),
+    setup: () => quietly(() => {
+      ensureApt(START_APT_PACKAGES);
+      ensureWasm();
+    }),
     exec: [join(web, 'node_modules', '.bin', 'vite'), 'build', web],
   },
 };

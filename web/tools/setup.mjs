@@ -12,8 +12,11 @@ export const web = join(root, 'web');
 /** The wasm-bindgen CLI must match the crate's pinned `wasm-bindgen` exactly. */
 export const WASM_BINDGEN_VERSION = '0.2.130';
 
-/** Debian packages the test suites need: the browser, the AVR toolchain and its simulator. */
-export const TEST_APT_PACKAGES = ['chromium', 'gcc-avr', 'avr-libc', 'simavr', 'libsimavr-dev', 'libsimavrparts1'];
+/** Debian packages the page's build needs: clang for wasm32, to build the demo device's virtual sensor. */
+export const START_APT_PACKAGES = ['clang', 'lld', 'wasi-libc', 'libclang-rt-14-dev-wasm32'];
+
+/** Debian packages the test suites need: the browser (and Japanese fonts for its screenshots), the AVR toolchain and its simulator. */
+export const TEST_APT_PACKAGES = ['chromium', 'fonts-ipafont-gothic', 'gcc-avr', 'avr-libc', 'simavr', 'libsimavr-dev', 'libsimavrparts1'];
 
 export function log(message) {
   process.stderr.write(`[setup] ${message}\n`);
@@ -122,6 +125,7 @@ export function buildFirmwareHost() {
 
 /** Everything `npm start` needs. */
 export function setupForStart() {
+  ensureApt(START_APT_PACKAGES);
   ensureNpm();
   ensureRust();
   buildWasm();

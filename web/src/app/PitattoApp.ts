@@ -1,44 +1,82 @@
-import { FrameStream, loadCore, statusFlags, type EventKind, type Frame, type InfoFrame, type LinkStats, type SensorModel } from '../gyro/index.ts';
+import {
+  BluetoothLink, DemoLink, FrameStream, LinkConnectError, SerialLink, WebSocketLink, findWebBluetooth, findWebSerial, identityInto,
+  loadCore, registerInto, statusFlags,
+  type BluetoothLike, type ByteLink, type EventKind, type Frame, type InfoFrame, type LinkCloseReason, type LinkEvents, type LinkKind,
+  type LinkStats, type SensorModel, type SerialLike,
+} from '../gyro/index.ts';
 import { AttitudeScene } from '../view/index.ts';
+import { PlotPanel } from './PlotPanel.ts';
 import { RateMeter } from './RateMeter.ts';
 import { RecordingPlayer } from './RecordingPlayer.ts';
 import type { SampleLike } from './SampleLike.ts';
-import { SerialConnectError, SerialLink, findWebSerial, type SerialCloseReason, type SerialLike } from './SerialLink.ts';
 import { StatusPanel, type ConnectionState, type SensorInfo } from './StatusPanel.ts';
+import { connectErrorText, currentLang, initialLang, setLang, t, type MessageId } from './i18n.ts';
 import { installTestHook, type PitattoTestHook } from './testHook.ts';
 
 /** How often the status panel is refreshed while a source is active, ms. */
 const PANEL_REFRESH_MS = 250;
 
-const SENSOR_MODELS: Record<SensorModel, string> = {
-  unknown: 'unknown sensor',
+const SENSOR_MODELS: Record<SensorModel, string | MessageId> = {
+  unknown: 'modelUnknown',
   mpu6050: 'MPU-6050',
   mpu6500: 'MPU-6500',
   icm20602: 'ICM-20602',
-  virtual: 'virtual sensor',
+  virtual: 'modelVirtual',
 };
-const EVENT_KINDS: Record<EventKind, string> = {
-  button: 'button press',
-  mark: 'mark',
-  boot: 'boot',
-  sensor_fault: 'sensor fault',
-  frames_dropped: 'frames dropped on the device',
-  unknown: 'unknown event',
+const EVENT_KINDS: Record<EventKind, MessageId> = {
+  button: 'evButton',
+  mark: 'evMark',
+  boot: 'evBoot',
+  sensor_fault: 'evFault',
+  frames_dropped: 'evDropped',
+  unknown: 'evUnknown',
 };
+
+/** Garbage on a live link: this many dropped segments within one check window raise the banner. */
+const GARBAGE_RESYNCS = 3;
+/** The garbage check's window, ms. */
+const GARBAGE_WINDOW_MS = 1000;
+
+const SOURCE_NAMES: Record<LinkKind, MessageId> = {
+  serial: 'srcSerial',
+  bluetooth: 'srcBluetooth',
+  demo: 'srcDemo',
+  websocket: 'srcWebsocket',
+};
+
+/** What the status heading shows, rebuilt when the language changes. */
+type ConnectionView = () => [ConnectionState, string, string | undefined];
+
+/** What the page's sources need from the browser, found once. */
+interface Support {
+  serial: SerialLike | null;
+  bluetooth: BluetoothLike | null;
+  worker: boolean;
+  websocket: boolean;
+}
 
 /** The page's elements, found once. */
 interface Elements {
+  source: HTMLSelectElement;
   connect: HTMLButtonElement;
   baud: HTMLSelectElement;
+  bridgeUrl: HTMLInputElement;
   open: HTMLButtonElement;
   file: HTMLInputElement;
   disconnect: HTMLButtonElement;
   serialNote: HTMLElement;
   banner: HTMLElement;
   bannerText: HTMLElement;
+  bannerAction: HTMLButtonElement;
   bannerClose: HTMLButtonElement;
   viewport: HTMLElement;
   resetView: HTMLButtonElement;
+  changeViewpoint: HTMLButtonElement;
+  resetRegistration: HTMLButtonElement;
+  frameLabel: HTMLElement;
+  projector: HTMLButtonElement;
+  lang: HTMLButtonElement;
+  plots: HTMLElement;
   status: HTMLElement;
 }
 
@@ -49,26 +87,45 @@ function find<T extends HTMLElement>(id: string): T {
 }
 
 /**
- * The page: one source at a time (a Web Serial port or a recording) feeds one FrameStream per
- * session; samples go to the 3D view, counters to the status panel.
+ * The page: one source at a time (a byte link or a recording) feeds one FrameStream per
+ * session; samples go to the 3D view (through the viewpoint registration), counters to the
+ * status panel.
  */
 export class PitattoApp {
   private readonly el: Elements;
   private readonly panel: StatusPanel;
-  private readonly serial: SerialLike | null = findWebSerial();
+  private readonly support: Support;
   private readonly rate = new RateMeter();
   private readonly hook: PitattoTestHook;
   private scene: AttitudeScene | null = null;
+  private plots: PlotPanel | null = null;
   private stream: FrameStream | null = null;
-  private link: SerialLink | null = null;
+  /** The open link, or null. */
+  private link: ByteLink | null = null;
+  /** The link that ended last, for one-click reconnect. */
+  private lastLink: ByteLink | null = null;
   private player: RecordingPlayer | null = null;
+  private sourceKind: LinkKind | 'recording' | null = null;
   private coreReady = false;
   private connecting = false;
   private refreshTimer = 0;
   private disposed = false;
+  private garbageAt_ms = 0;
+  /** The heading, the source line and the banner as functions of the language, so a switch rewrites them. */
+  private connectionView: ConnectionView = () => ['loading', t('loading'), t('noSourceYet')];
+  private sourceView: ConnectionView = this.connectionView;
+  private infoView: (() => SensorInfo) | null = null;
+  private bannerText: (() => string) | null = null;
+  private eventText: () => string = () => t('none');
+  private garbageResyncs = 0;
 
   // the current session's view of the stream
+  private readonly rawE123 = new Float64Array(9);
+  private readonly refE123 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
   private readonly shownE123 = new Float64Array(9);
+  private registered = false;
+  /** Device time of the registration, formatted; '' without one. */
+  private registeredAt = '';
   private hasSample = false;
   private sampleCount = 0;
   private lastStatus = 0;
@@ -76,36 +133,63 @@ export class PitattoApp {
 
   constructor() {
     this.el = {
+      source: find('source-kind'),
       connect: find('connect'),
       baud: find('baud'),
+      bridgeUrl: find('bridge-url'),
       open: find('open'),
       file: find('file'),
       disconnect: find('disconnect'),
       serialNote: find('serial-note'),
       banner: find('banner'),
       bannerText: find('banner-text'),
+      bannerAction: find('banner-action'),
       bannerClose: find('banner-close'),
       viewport: find('viewport'),
       resetView: find('reset-view'),
+      changeViewpoint: find('change-viewpoint'),
+      resetRegistration: find('reset-registration'),
+      frameLabel: find('frame-label'),
+      projector: find('projector'),
+      lang: find('lang'),
+      plots: find('plots'),
       status: find('status'),
+    };
+    this.support = {
+      serial: findWebSerial(),
+      bluetooth: findWebBluetooth(),
+      worker: typeof Worker === 'function' && typeof WebAssembly === 'object',
+      websocket: typeof WebSocket === 'function',
     };
     this.panel = new StatusPanel(this.el.status);
     this.hook = installTestHook({
       stats: () => this.currentStats(),
-      lastE123: () => (this.hasSample ? Array.from(this.shownE123) : null),
+      lastE123: () => (this.hasSample ? Array.from(this.rawE123) : null),
+      registeredE123: () => (this.hasSample ? Array.from(this.shownE123) : null),
+      registered: () => this.registered,
       samples: () => this.sampleCount,
+      source: () => this.sourceKind,
+      plotPoints: () => this.plots?.points ?? 0,
     });
   }
 
   /** Loads the decoder and the 3D view, then enables the controls. */
   async start(): Promise<void> {
-    this.explainSerialSupport();
+    setLang(initialLang());
+    this.el.lang.addEventListener('click', () => this.switchLang(currentLang() === 'en' ? 'ja' : 'en'));
+    this.explainSupport();
+    this.el.source.addEventListener('change', () => this.updateControls());
     this.el.connect.addEventListener('click', this.onConnectClick);
     this.el.open.addEventListener('click', this.onOpenClick);
     this.el.file.addEventListener('change', this.onFileChosen);
     this.el.disconnect.addEventListener('click', this.onDisconnectClick);
     this.el.bannerClose.addEventListener('click', () => this.hideBanner());
+    this.el.bannerAction.addEventListener('click', this.onReconnectClick);
     this.el.resetView.addEventListener('click', () => this.scene?.resetView());
+    this.el.changeViewpoint.addEventListener('click', () => this.changeViewpoint());
+    this.el.resetRegistration.addEventListener('click', () => this.resetRegistration());
+    this.el.projector.addEventListener('click', () => this.setProjector(!document.body.classList.contains('projector')));
+    document.addEventListener('fullscreenchange', this.onFullscreenChange);
     window.addEventListener('pagehide', this.onPageHide);
 
     try {
@@ -113,21 +197,28 @@ export class PitattoApp {
     } catch (err) {
       console.error('[view] no 3D view:', err);
       this.el.resetView.hidden = true;
-      this.showBanner('error', 'The 3D view needs WebGL, which is off or missing in this browser. The stream is still decoded and counted below.');
+      this.showBanner('error', () => t('noWebgl'));
+    }
+
+    try {
+      this.plots = new PlotPanel(this.el.plots);
+    } catch (err) {
+      console.error('[plots] no plots:', err);
+      this.el.plots.hidden = true;
     }
 
     try {
       await loadCore();
     } catch (err) {
       console.error('[app] the decoder did not load:', err);
-      this.setConnection('error', 'The decoder did not load');
-      this.showBanner('error', `The WebAssembly decoder could not be loaded, so nothing can be decoded. Reload the page to try again. (${messageOf(err)})`);
+      this.setConnection(() => ['error', t('decoderFailed'), undefined]);
+      this.showBanner('error', () => t('noDecoder', { detail: messageOf(err) }));
       return;
     }
     if (this.disposed) return;
     this.coreReady = true;
     this.stream = new FrameStream();
-    this.setConnection('idle', 'Not connected', this.serial ? 'Connect a sensor or open a recording.' : 'Open a recording.');
+    this.setConnection(() => ['idle', t('notConnected'), t('idleHint')]);
     this.refreshPanel();
     this.updateControls();
     this.scene?.render();
@@ -141,41 +232,100 @@ export class PitattoApp {
     this.stopRefreshing();
     this.link?.dispose();
     this.link = null;
+    this.lastLink?.dispose();
+    this.lastLink = null;
     this.player?.dispose();
     this.player = null;
     this.stream?.dispose();
     this.stream = null;
     this.scene?.dispose();
     this.scene = null;
+    this.plots?.dispose();
+    this.plots = null;
     window.removeEventListener('pagehide', this.onPageHide);
+    document.removeEventListener('fullscreenchange', this.onFullscreenChange);
   }
 
-  // ---- sources ----
+  // ---- links ----
+
+  private selectedKind(): LinkKind {
+    return this.el.source.value as LinkKind;
+  }
+
+  private supports(kind: LinkKind): boolean {
+    switch (kind) {
+      case 'serial':
+        return this.support.serial !== null;
+      case 'bluetooth':
+        return this.support.bluetooth !== null;
+      case 'demo':
+        return this.support.worker;
+      case 'websocket':
+        return this.support.websocket;
+    }
+  }
+
+  /** A new link of `kind` whose chunks and close reach this page while it is the open one. */
+  private makeLink(kind: LinkKind): ByteLink {
+    let link: ByteLink | null = null;
+    const events: LinkEvents = {
+      onChunk: (chunk) => {
+        if (link !== null && link === this.link) this.stream?.push(chunk, this.onFrame);
+      },
+      onClose: (reason, detail) => {
+        if (link !== null) this.onLinkClosed(link, reason, detail);
+      },
+    };
+    switch (kind) {
+      case 'serial':
+        link = new SerialLink({ serial: this.support.serial!, baudRate_bps: Number(this.el.baud.value) }, events);
+        break;
+      case 'bluetooth':
+        link = new BluetoothLink({ bluetooth: this.support.bluetooth! }, events);
+        break;
+      case 'demo':
+        link = new DemoLink({ scenario: 'walk-twist' }, events);
+        break;
+      case 'websocket':
+        link = new WebSocketLink({ url: this.el.bridgeUrl.value.trim() }, events);
+        break;
+    }
+    return link;
+  }
 
   private readonly onConnectClick = (): void => {
-    void this.connectSerial();
+    const kind = this.selectedKind();
+    if (!this.supports(kind) || !this.coreReady || this.link || this.connecting) return;
+    this.lastLink?.dispose();
+    this.lastLink = null;
+    void this.connectLink(this.makeLink(kind), false);
   };
 
-  private async connectSerial(): Promise<void> {
-    if (!this.serial || !this.coreReady || this.link || this.connecting) return;
-    // a replay stops at once (no await), so the chooser still opens from this click
+  private readonly onReconnectClick = (): void => {
+    const link = this.lastLink;
+    if (!link || !this.coreReady || this.link || this.connecting) return;
+    void this.connectLink(link, true);
+  };
+
+  /** Connects `link` (from a click: the chooser may open) and starts a session on it. */
+  private async connectLink(link: ByteLink, reconnect: boolean): Promise<void> {
+    // a replay stops at once (no await), so a chooser still opens from this click
     this.stopRecording();
     this.hideBanner();
-    const baud_bps = Number(this.el.baud.value);
     this.connecting = true;
-    this.setConnection('connecting', 'Choose the sensor’s port…', `Web Serial at ${baud_bps} baud`);
+    this.setConnection(() => ['connecting', connectingText(link), describeLink(link)]);
     this.updateControls();
-    const link: SerialLink = new SerialLink(this.serial, {
-      onChunk: (chunk) => this.stream?.push(chunk, this.onFrame),
-      onClose: (reason, detail) => this.onSerialClosed(link, reason, detail),
-    });
     try {
-      await link.connect(baud_bps);
+      await link.connect();
     } catch (err) {
       this.connecting = false;
-      const cancelled = err instanceof SerialConnectError && err.kind === 'cancelled';
-      this.showBanner(cancelled ? 'info' : 'error', err instanceof SerialConnectError ? err.message : `Could not connect: ${messageOf(err)}`);
-      this.setConnection('idle', 'Not connected', 'Connect a sensor or open a recording.');
+      const cancelled = err instanceof LinkConnectError && err.kind === 'cancelled';
+      const name = link.kind === 'bluetooth' ? (link as BluetoothLink).deviceName : '';
+      this.showBanner(cancelled ? 'info' : 'error', () =>
+        err instanceof LinkConnectError ? connectErrorText(link.kind, err.kind, err.message, name) : t('couldNotConnect', { detail: messageOf(err) }));
+      this.lastLink = !cancelled && (reconnect || link.kind === 'bluetooth') ? link : null;
+      if (this.lastLink) this.showBannerAction();
+      this.setConnection(() => ['idle', t('notConnected'), t('idleHint')]);
       this.updateControls();
       return;
     }
@@ -184,29 +334,31 @@ export class PitattoApp {
       link.dispose();
       return;
     }
-    this.startSession();
+    this.lastLink = null;
+    this.startSession(link.kind, reconnect);
     this.link = link;
-    console.info(`[serial] connected at ${baud_bps} baud`);
-    this.setConnection('connected', `Connected at ${baud_bps} baud`, 'Web Serial port');
+    this.setConnection(() => ['connected', connectedText(link), describeLink(link)]);
     this.updateControls();
     this.startRefreshing();
   }
 
-  private onSerialClosed(link: SerialLink, reason: SerialCloseReason, detail?: string): void {
+  private onLinkClosed(link: ByteLink, reason: LinkCloseReason, detail?: string): void {
     if (link !== this.link) return;
     this.link = null;
+    this.lastLink = link;
     this.stopRefreshing();
-    if (reason === 'unplugged') {
-      this.setConnection('lost', 'Sensor disconnected');
-      this.showBanner('error', 'The sensor’s serial port went away: it was unplugged, powered off or out of range. Plug it back in, then press Connect sensor.');
-    } else if (reason === 'read-error') {
-      this.setConnection('lost', 'Reading failed');
-      this.showBanner('error', `Reading from the serial port failed (${detail ?? 'unknown error'}). Press Connect sensor to try again.`);
+    if (this.el.banner.dataset.kind === 'garbage') this.hideBanner(); // about a link that is gone
+    if (reason === 'closed') {
+      this.setConnection(() => ['idle', t('disconnected'), t('idleHint')]);
     } else {
-      this.setConnection('idle', 'Disconnected', 'Connect a sensor or open a recording.');
+      this.setConnection(() => ['lost', lostText(link, reason, detail)[0], undefined]);
+      this.showBanner('error', () => lostText(link, reason, detail)[1]);
+      this.showBannerAction();
     }
     this.updateControls();
   }
+
+  // ---- recordings ----
 
   private readonly onOpenClick = (): void => {
     this.el.file.value = '';
@@ -223,7 +375,7 @@ export class PitattoApp {
     this.hideBanner();
     this.stopRecording();
     if (this.link) await this.link.disconnect();
-    const stream = this.startSession();
+    const stream = this.startSession('recording', false);
     const player: RecordingPlayer = new RecordingPlayer(stream, {
       onFrame: this.onFrame,
       onSample: (s) => this.showSample(s),
@@ -231,15 +383,15 @@ export class PitattoApp {
     });
     this.player = player;
     const what = `${file.name} (${formatBytes(file.size)})`;
-    this.setConnection('playing', 'Playing recording', what);
+    this.setConnection(() => ['playing', t('playing'), what]);
     this.updateControls();
     try {
       await player.connect(file);
     } catch (err) {
       if (this.player !== player) return;
       this.player = null;
-      this.setConnection('error', 'Could not open the recording', what);
-      this.showBanner('error', `Could not open ${file.name}: ${messageOf(err)}`);
+      this.setConnection(() => ['error', t('openFailed'), what]);
+      this.showBanner('error', () => t('couldNotOpen', { file: file.name, detail: messageOf(err) }));
       this.updateControls();
       return;
     }
@@ -250,7 +402,7 @@ export class PitattoApp {
   private onRecordingEnd(player: RecordingPlayer): void {
     if (player !== this.player) return;
     this.stopRefreshing();
-    this.setConnection('finished', 'Recording finished');
+    this.setConnection(() => ['finished', t('finished'), undefined]);
     this.updateControls();
   }
 
@@ -265,10 +417,10 @@ export class PitattoApp {
   private readonly onDisconnectClick = (): void => {
     if (this.player?.isPlaying) {
       this.stopRecording();
-      this.setConnection('idle', 'Replay stopped', 'Connect a sensor or open a recording.');
+      this.setConnection(() => ['idle', t('replayStopped'), t('idleHint')]);
       this.updateControls();
     }
-    // the link's onClose sets the state when the port is closed
+    // the link's onClose sets the state when it is closed
     void this.link?.disconnect();
   };
 
@@ -278,15 +430,24 @@ export class PitattoApp {
 
   // ---- frames ----
 
-  /** A new session: a fresh decoder, so the counters describe this source alone. */
-  private startSession(): FrameStream {
+  /**
+   * A new session: a fresh decoder, so the counters describe this source alone. A reconnect of
+   * the same link keeps the viewpoint registration (the device ran on); any other source drops it.
+   */
+  private startSession(kind: LinkKind | 'recording', keepRegistration: boolean): FrameStream {
     this.stream?.dispose();
     this.stream = new FrameStream();
+    this.sourceKind = kind;
     this.sampleCount = 0;
     this.rate.reset();
     this.lastTime_s = Number.NaN;
+    this.garbageAt_ms = performance.now();
+    this.garbageResyncs = 0;
+    if (!keepRegistration) this.setRegistration(false);
+    if (!keepRegistration) this.plots?.clear();
     this.panel.setInfo(null);
-    this.panel.setEvent('none');
+    this.infoView = null;
+    this.setEvent(() => t('none'));
     this.refreshPanel();
     return this.stream;
   }
@@ -298,27 +459,90 @@ export class PitattoApp {
       case 'compact':
         this.showSample(f);
         break;
-      case 'info':
-        this.panel.setInfo(infoOf(f));
+      case 'info': {
+        // once a second: a copy, so a language switch can rewrite it
+        const copy: InfoFrame = { ...f };
+        this.infoView = () => infoOf(copy);
+        this.panel.setInfo(this.infoView());
         break;
+      }
       case 'event': {
-        const name = f.kind === 'unknown' ? `event kind ${f.kindCode}` : EVENT_KINDS[f.kind];
+        const { kind, kindCode, value } = f;
+        const time = f.t.toFixed(2);
         // the value means something only for these kinds (press count, error code, total dropped)
-        const counted = f.kind === 'button' || f.kind === 'sensor_fault' || f.kind === 'frames_dropped';
-        this.panel.setEvent(`${name}${counted ? ` (${f.value})` : ''} at ${f.t.toFixed(2)} s`);
+        const counted = kind === 'button' || kind === 'sensor_fault' || kind === 'frames_dropped';
+        this.setEvent(() => {
+          const name = kind === 'unknown' ? t('evCode', { code: kindCode }) : t(EVENT_KINDS[kind]);
+          return t('eventAt', { name: `${name}${counted ? ` (${value})` : ''}`, t: time });
+        });
         break;
       }
     }
   };
 
   private showSample(s: SampleLike): void {
-    for (let i = 0; i < 9; i++) this.shownE123[i] = s.e123[i];
+    for (let i = 0; i < 9; i++) this.rawE123[i] = s.e123[i];
+    const first = !this.hasSample;
     this.hasSample = true;
     this.sampleCount++;
     this.lastStatus = s.status;
     this.lastTime_s = s.t;
     this.rate.add(s.t);
+    this.showAttitude();
+    this.plots?.add(s, this.shownE123);
+    if (first) this.updateControls();
+  }
+
+  /** The display attitude: E_ref^T E(t), E_ref = I without a registration. */
+  private showAttitude(): void {
+    registerInto(this.refE123, this.rawE123, this.shownE123);
     this.scene?.setAttitude(this.shownE123);
+  }
+
+  // ---- projector mode ----
+
+  /** Projector mode: full screen (where allowed), large type, only the view and the counters. */
+  private setProjector(on: boolean): void {
+    document.body.classList.toggle('projector', on);
+    this.el.projector.setAttribute('aria-pressed', String(on));
+    this.el.projector.textContent = on ? t('projectorExit') : t('projector');
+    const root = document.documentElement;
+    if (on && !document.fullscreenElement && root.requestFullscreen) {
+      // refused without a gesture or in some embeds: the layout alone still works
+      root.requestFullscreen().catch(() => undefined);
+    } else if (!on && document.fullscreenElement) {
+      document.exitFullscreen().catch(() => undefined);
+    }
+  }
+
+  /** Leaving full screen (Esc) leaves projector mode too. */
+  private readonly onFullscreenChange = (): void => {
+    if (!document.fullscreenElement && document.body.classList.contains('projector')) this.setProjector(false);
+  };
+
+  // ---- viewpoint registration ----
+
+  /** "Change viewpoint": from now on the display frame is the sensor's axes at this instant. */
+  private changeViewpoint(): void {
+    if (!this.hasSample) return;
+    this.refE123.set(this.rawE123);
+    this.setRegistration(true);
+  }
+
+  /** "Reset": back to the first registration, the boot frame (E_ref = I). */
+  private resetRegistration(): void {
+    identityInto(this.refE123);
+    this.setRegistration(false);
+  }
+
+  private setRegistration(on: boolean): void {
+    if (!on) identityInto(this.refE123);
+    this.registered = on;
+    this.registeredAt = on && Number.isFinite(this.lastTime_s) ? `${this.lastTime_s.toFixed(2)} s` : '';
+    this.el.frameLabel.textContent = this.frameText();
+    this.el.changeViewpoint.dataset.on = String(on);
+    if (this.hasSample) this.showAttitude();
+    this.updateControls();
   }
 
   private currentStats(): LinkStats {
@@ -340,58 +564,205 @@ export class PitattoApp {
 
   private refreshPanel(): void {
     if (!this.stream) return;
+    const stats = this.stream.stats;
     this.panel.update({
-      stats: this.stream.stats,
+      stats,
       samples: this.sampleCount,
       rate_hz: this.rate.rate_hz,
       flags: this.sampleCount > 0 ? statusFlags(this.lastStatus) : null,
       time_s: this.sampleCount > 0 ? this.lastTime_s : Number.NaN,
       progress: this.player ? this.player.progress : null,
     });
+    if (this.link) this.checkGarbage(stats.resyncs);
   }
 
-  private setConnection(state: ConnectionState, text: string, source?: string): void {
-    this.panel.setConnection(state, text, source);
+  /** Damaged bytes on a live link: a banner while they keep coming (the view keeps the last good attitude). */
+  private checkGarbage(resyncs: number): void {
+    const now = performance.now();
+    if (now - this.garbageAt_ms < GARBAGE_WINDOW_MS) return;
+    const fresh = resyncs - this.garbageResyncs;
+    this.garbageAt_ms = now;
+    this.garbageResyncs = resyncs;
+    const showing = !this.el.banner.hidden && this.el.banner.dataset.kind === 'garbage';
+    if (fresh >= GARBAGE_RESYNCS) {
+      if (this.el.banner.hidden || showing) {
+        this.showBanner('error', () => t('garbage', { n: fresh }), 'garbage');
+      }
+    } else if (showing) {
+      this.hideBanner();
+    }
   }
 
-  private showBanner(tone: 'error' | 'info', text: string): void {
+  /** Shows the connection state; the view is kept and re-run when the language changes. */
+  private setConnection(view: ConnectionView): void {
+    this.connectionView = view;
+    const [state, text, source] = view();
+    // a view without a source line keeps the one before
+    if (source !== undefined) this.sourceView = view;
+    this.panel.setConnection(state, text, this.sourceView()[2]);
+  }
+
+  private setEvent(text: () => string): void {
+    this.eventText = text;
+    this.panel.setEvent(text());
+  }
+
+  private frameText(): string {
+    return this.registered ? t('atRegistration', { t: this.registeredAt || t('now') }) : t('atBoot');
+  }
+
+  /** Switches the page's language: static text, then every message on screen. */
+  private switchLang(lang: 'en' | 'ja'): void {
+    setLang(lang);
+    this.explainSupport(false);
+    this.setConnection(this.connectionView);
+    this.panel.setEvent(this.eventText());
+    if (this.infoView) this.panel.setInfo(this.infoView());
+    if (this.bannerText && !this.el.banner.hidden) this.el.bannerText.textContent = this.bannerText();
+    if (!this.el.bannerAction.hidden) this.showBannerAction();
+    this.el.frameLabel.textContent = this.frameText();
+    this.el.projector.textContent = document.body.classList.contains('projector') ? t('projectorExit') : t('projector');
+    this.plots?.relabel();
+    this.updateControls();
+  }
+
+  private showBanner(tone: 'error' | 'info', message: () => string, kind = 'message'): void {
+    const text = message();
+    this.bannerText = message;
     this.el.banner.dataset.tone = tone;
-    this.el.bannerText.textContent = text;
+    this.el.banner.dataset.kind = kind;
+    if (this.el.bannerText.textContent !== text) this.el.bannerText.textContent = text;
+    this.el.bannerAction.hidden = true;
     this.el.banner.hidden = false;
+  }
+
+  /** Offers one-click reconnect of the link that ended. */
+  private showBannerAction(): void {
+    this.el.bannerAction.hidden = false;
+    this.el.bannerAction.textContent = this.lastLink?.kind === 'demo' ? t('restart') : t('reconnect');
   }
 
   private hideBanner(): void {
     this.el.banner.hidden = true;
+    this.el.bannerAction.hidden = true;
   }
 
   private updateControls(): void {
     const el = this.el;
-    el.connect.disabled = !this.serial || !this.coreReady || this.connecting || this.link !== null;
-    el.baud.disabled = !this.serial || this.connecting || this.link !== null;
+    const busy = this.connecting || this.link !== null;
+    const kind = this.selectedKind();
+    el.connect.disabled = !this.coreReady || busy || !this.supports(kind);
+    el.connect.textContent = kind === 'demo' ? t('startDemo') : t('connect');
+    el.source.disabled = busy;
+    el.baud.disabled = busy;
+    el.bridgeUrl.disabled = busy;
+    for (const field of el.status.ownerDocument.querySelectorAll<HTMLElement>('[data-source]')) field.hidden = field.dataset.source !== kind;
     el.open.disabled = !this.coreReady || this.connecting;
     const replaying = this.player?.isPlaying ?? false;
     el.disconnect.disabled = this.link === null && !replaying;
-    el.disconnect.textContent = replaying ? 'Stop replay' : 'Disconnect';
+    el.disconnect.textContent = replaying ? t('stopReplay') : this.link?.kind === 'demo' ? t('stopDemo') : t('disconnect');
+    el.bannerAction.disabled = busy || !this.coreReady;
+    el.changeViewpoint.disabled = !this.hasSample;
+    el.resetRegistration.disabled = !this.registered;
   }
 
-  private explainSerialSupport(): void {
-    if (this.serial) return;
-    this.el.serialNote.hidden = false;
-    this.el.serialNote.textContent = window.isSecureContext
-      ? 'This browser cannot open a serial port: it has no Web Serial (Safari and every browser on iPhone and iPad lack it, as do many others). To connect a sensor, use Chrome or Edge on a computer. Recordings open here as well.'
-      : 'Connecting a sensor needs Web Serial, which browsers offer only on secure pages. Open this page over https:// or from localhost. Recordings open here as well.';
+  /** Says plainly what this browser cannot do, offers what it can, and picks a source that works. */
+  private explainSupport(pick = true): void {
+    const s = this.support;
+    const options = [...this.el.source.options];
+    for (const o of options) {
+      const kind = o.value as LinkKind;
+      o.disabled = !this.supports(kind);
+      o.textContent = o.disabled ? t('notHere', { source: t(SOURCE_NAMES[kind]) }) : t(SOURCE_NAMES[kind]);
+    }
+    const first = options.find((o) => !o.disabled);
+    if (first && pick) this.el.source.value = first.value;
+    let note = '';
+    if (!window.isSecureContext) {
+      note = t('noteInsecure');
+    } else if (!s.serial && !s.bluetooth) {
+      note = t('noteNeither');
+    } else if (!s.serial) {
+      note = t('noteNoSerial');
+    } else if (!s.bluetooth) {
+      note = t('noteNoBluetooth');
+    }
+    this.el.serialNote.hidden = note === '';
+    this.el.serialNote.textContent = note;
+  }
+}
+
+function connectingText(link: ByteLink): string {
+  switch (link.kind) {
+    case 'serial':
+      return t('choosePort');
+    case 'bluetooth':
+      return (link as BluetoothLink).deviceName ? t('connectingTo', { name: (link as BluetoothLink).deviceName }) : t('chooseDevice');
+    case 'demo':
+      return t('startingDemo');
+    case 'websocket':
+      return t('connectingBridge');
+  }
+}
+
+function connectedText(link: ByteLink): string {
+  switch (link.kind) {
+    case 'serial':
+      return t('connectedBaud', { baud: (link as SerialLink).baudRate_bps });
+    case 'bluetooth':
+      return t('connectedTo', { name: (link as BluetoothLink).deviceName || t('theSensor') });
+    case 'demo':
+      return t('demoRunning');
+    case 'websocket':
+      return t('connectedBridge');
+  }
+}
+
+function describeLink(link: ByteLink): string {
+  switch (link.kind) {
+    case 'serial':
+      return t('descSerial', { baud: (link as SerialLink).baudRate_bps });
+    case 'bluetooth': {
+      const b = link as BluetoothLink;
+      return t('descBluetooth', { name: b.deviceName ? `: ${b.deviceName}` : '', uart: b.uart ? ` (${b.uart})` : '' });
+    }
+    case 'demo':
+      return t('descDemo');
+    case 'websocket':
+      return t('descBridge', { url: (link as WebSocketLink).url });
+  }
+}
+
+/** The state line and the banner text for a link that ended without being asked to. */
+function lostText(link: ByteLink, reason: LinkCloseReason, detail?: string): [string, string] {
+  switch (link.kind) {
+    case 'serial':
+      return reason === 'lost'
+        ? [t('lostSerialState'), t('lostSerial')]
+        : [t('readFailedState'), t('readFailed', { detail: detail ?? t('unknownError') })];
+    case 'bluetooth':
+      return [t('lostBleState'), t('lostBle', { name: (link as BluetoothLink).deviceName || t('theSensor') })];
+    case 'demo':
+      return [t('demoStoppedState'), t('demoStopped', { detail: detail ?? t('unknownError') })];
+    case 'websocket':
+      return [t('bridgeClosedState'), t('bridgeClosed', { detail: detail ?? t('noReason') })];
   }
 }
 
 function infoOf(f: InfoFrame): SensorInfo {
   return {
-    name: f.name,
-    model: f.sensorModel === 'unknown' && f.sensorModelCode !== 0 ? `sensor model ${f.sensorModelCode}` : SENSOR_MODELS[f.sensorModel],
+    name: f.name || t('unnamed'),
+    model: f.sensorModel === 'unknown' && f.sensorModelCode !== 0 ? t('modelCode', { code: f.sensorModelCode }) : modelName(f.sensorModel),
     firmware: f.firmware,
     rate_hz: f.rateHz,
     gyroFs_dps: f.gyroFsDps,
     accelFs_g: f.accelFsG,
   };
+}
+
+function modelName(model: SensorModel): string {
+  const name = SENSOR_MODELS[model];
+  return name === 'modelUnknown' || name === 'modelVirtual' ? t(name) : name;
 }
 
 function zeroStats(): LinkStats {

@@ -28,10 +28,12 @@ class HeldSample implements SampleLike {
   t = 0;
   status = 0;
   readonly e123 = new Float64Array(9);
+  readonly gyro = new Float64Array(3);
   copyFrom(f: SampleLike): void {
     this.t = f.t;
     this.status = f.status;
     for (let i = 0; i < 9; i++) this.e123[i] = f.e123[i];
+    for (let i = 0; i < 3; i++) this.gyro[i] = f.gyro[i];
   }
 }
 

@@ -59,7 +59,7 @@ export class StatusPanel {
 
   /** Shows who the sensor says it is; null clears it (a new session). */
   setInfo(info: SensorInfo | null): void {
-    this.set('sensor', info ? [info.name || 'unnamed', info.model].filter(Boolean).join(' · ') : '–');
+    this.set('sensor', info ? [info.name, info.model].filter(Boolean).join(' · ') : '–');
     this.set('firmware', info ? info.firmware : '–');
     this.set('nominal', info ? `${info.rate_hz} Hz` : '–');
     this.set('scale', info ? `±${info.gyroFs_dps} dps · ±${info.accelFs_g} g` : '–');

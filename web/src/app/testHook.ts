@@ -9,15 +9,24 @@ import type { LinkStats } from '../gyro/index.ts';
  * - `stats()`: a copy of the current session's decoder counters (LinkStats: bytes, frames, samples,
  *   lost, restarts, crcErrors, resyncs, rejects). A session starts at each connect or open; before
  *   the first one the counters are all zero.
- * - `lastE123()`: the attitude on screen, 9 direction cosines column-major (e1x e1y e1z e2x … e3z),
- *   or null before any sample. It survives the end of a session, as the view does.
+ * - `lastE123()`: the sensor's attitude as received, 9 direction cosines column-major (e1x e1y e1z
+ *   e2x … e3z), or null before any sample. It survives the end of a session, as the view does.
+ * - `registeredE123()`: the attitude on screen, E_ref^T E(t) after "Change viewpoint" (E_ref = the
+ *   attitude at that instant; identity before any, and after "Reset"), same layout; null before any sample.
+ * - `registered()`: true while a "Change viewpoint" registration is in force.
  * - `samples()`: the number of samples shown in the current session.
+ * - `source()`: the current or last source: 'serial' | 'bluetooth' | 'websocket' | 'demo' | 'recording' | null.
+ * - `plotPoints()`: samples in the live plots' 10 s window.
  */
 export interface PitattoTestHook {
   ready: boolean;
   stats(): LinkStats;
   lastE123(): number[] | null;
+  registeredE123(): number[] | null;
+  registered(): boolean;
   samples(): number;
+  source(): string | null;
+  plotPoints(): number;
 }
 
 declare global {
@@ -27,11 +36,7 @@ declare global {
 }
 
 /** What the hook reads from; the page implements it. */
-export interface TestHookSource {
-  stats(): LinkStats;
-  lastE123(): number[] | null;
-  samples(): number;
-}
+export type TestHookSource = Omit<PitattoTestHook, 'ready'>;
 
 /** Defines `window.__pitatto` (not ready yet) and returns it, so the page can set `ready`. */
 export function installTestHook(source: TestHookSource): PitattoTestHook {
@@ -39,7 +44,11 @@ export function installTestHook(source: TestHookSource): PitattoTestHook {
     ready: false,
     stats: () => source.stats(),
     lastE123: () => source.lastE123(),
+    registeredE123: () => source.registeredE123(),
+    registered: () => source.registered(),
     samples: () => source.samples(),
+    source: () => source.source(),
+    plotPoints: () => source.plotPoints(),
   };
   window.__pitatto = hook;
   return hook;

@@ -2,6 +2,8 @@
 export { loadCore, loadCoreSync, coreLoaded } from './core.ts';
 export { FrameStream, statusFlags } from './stream.ts';
 export type { Frame, SampleFrame, InfoFrame, EventFrame, SensorModel, EventKind, StatusFlag, LinkStats } from './stream.ts';
+export { registerInto, identityInto } from './register.ts';
+export * from './links/index.ts';
 export {
   reconstruct, registerAt, relativeAttitude, indexAtTime, ReconstructError,
   RECORD_STRIDE, RECORD_QUAT, RECORD_FLAGS, reconFlags, RECONSTRUCT_MODES, BIAS_MODES, RODRIGUES_VARIANTS,
