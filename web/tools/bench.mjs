@@ -1,6 +1,7 @@
 // `npm run bench -- <name> [args]`: the benchmarks. Each prints its figures; none asserts a time.
 //   accuracy [DIR]   reconstruction error on the BROAD trials, with plain integration and VQF side by side
 //   core             reconstruction throughput: WASM in Node, native Rust, plain TypeScript
+//   web              the page in headless Chromium on the production build: latency, main-thread work, initial JS
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { homedir, tmpdir } from 'node:os';
@@ -70,7 +71,15 @@ function core(args) {
   runOrFail('node', ['--import', tsx, join(web, 'bench', 'core.ts'), ...args], 'the core bench', { cwd: web });
 }
 
-const benches = { accuracy, core };
+function webBench(args) {
+  ensureNpm();
+  buildWasm();
+  runOrFail('node', [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'warn'], 'vite build', { cwd: web });
+  const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
+  runOrFail('node', ['--import', tsx, join(web, 'bench', 'web.ts'), ...args], 'the web bench', { cwd: web });
+}
+
+const benches = { accuracy, core, web: webBench };
 
 const [name, ...args] = process.argv.slice(2);
 if (!name || !Object.hasOwn(benches, name)) {

@@ -10,6 +10,8 @@ import { RateMeter } from './RateMeter.ts';
 import { RecordingPlayer } from './RecordingPlayer.ts';
 import type { SampleLike } from './SampleLike.ts';
 import { StatusPanel, type ConnectionState, type SensorInfo } from './StatusPanel.ts';
+import { installViewControls } from './ViewControls.ts';
+import { FrameTiming } from './FrameTiming.ts';
 import { connectErrorText, currentLang, initialLang, setLang, t, type MessageId } from './i18n.ts';
 import { installTestHook, type PitattoTestHook } from './testHook.ts';
 
@@ -118,6 +120,9 @@ export class PitattoApp {
   private bannerText: (() => string) | null = null;
   private eventText: () => string = () => t('none');
   private garbageResyncs = 0;
+  /** performance.now() when the chunk being decoded reached the page; NaN outside a chunk (replay). */
+  private chunkAt_ms = Number.NaN;
+  private readonly timing = new FrameTiming();
 
   // the current session's view of the stream
   private readonly rawE123 = new Float64Array(9);
@@ -170,11 +175,17 @@ export class PitattoApp {
       samples: () => this.sampleCount,
       source: () => this.sourceKind,
       plotPoints: () => this.plots?.points ?? 0,
+      camera: () => this.scene?.cameraPose() ?? null,
+      leg: () => this.scene?.legBoxes() ?? null,
+      timing: () => this.timing.snapshot(),
     });
   }
 
   /** Loads the decoder and the 3D view, then enables the controls. */
   async start(): Promise<void> {
+    const overlay = this.el.viewport.querySelector<HTMLElement>('.overlay') ?? this.el.viewport;
+    const controls = document.querySelector<HTMLElement>('section.controls') ?? document.body;
+    const legSize = installViewControls(overlay, controls, () => this.scene);
     setLang(initialLang());
     this.el.lang.addEventListener('click', () => this.switchLang(currentLang() === 'en' ? 'ja' : 'en'));
     this.explainSupport();
@@ -194,6 +205,8 @@ export class PitattoApp {
 
     try {
       this.scene = new AttitudeScene(this.el.viewport);
+      this.scene.setLegSize(legSize);
+      this.scene.onDrawn = this.timing.drawn;
     } catch (err) {
       console.error('[view] no 3D view:', err);
       this.el.resetView.hidden = true;
@@ -270,7 +283,12 @@ export class PitattoApp {
     let link: ByteLink | null = null;
     const events: LinkEvents = {
       onChunk: (chunk) => {
-        if (link !== null && link === this.link) this.stream?.push(chunk, this.onFrame);
+        if (link !== null && link === this.link && this.stream) {
+          this.chunkAt_ms = performance.now();
+          this.stream.push(chunk, this.onFrame);
+          this.timing.decoded(this.chunkAt_ms, performance.now());
+          this.chunkAt_ms = Number.NaN;
+        }
       },
       onClose: (reason, detail) => {
         if (link !== null) this.onLinkClosed(link, reason, detail);
@@ -487,6 +505,7 @@ export class PitattoApp {
     this.sampleCount++;
     this.lastStatus = s.status;
     this.lastTime_s = s.t;
+    this.timing.sampleArrived(this.chunkAt_ms);
     this.rate.add(s.t);
     this.showAttitude();
     this.plots?.add(s, this.shownE123);

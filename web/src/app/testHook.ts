@@ -1,4 +1,5 @@
 import type { LinkStats } from '../gyro/index.ts';
+import type { TimingSnapshot } from './FrameTiming.ts';
 
 /**
  * `window.__pitatto`: a small read-only window into the page, for the Playwright specs in
@@ -17,6 +18,12 @@ import type { LinkStats } from '../gyro/index.ts';
  * - `samples()`: the number of samples shown in the current session.
  * - `source()`: the current or last source: 'serial' | 'bluetooth' | 'websocket' | 'demo' | 'recording' | null.
  * - `plotPoints()`: samples in the live plots' 10 s window.
+ * - `camera()`: the camera's position then its orbit target in three.js world coordinates,
+ *   [px, py, pz, tx, ty, tz] (world +Y = reference x₀ up, +Z = y₀ forward, +X = z₀); null without WebGL.
+ *   The presets put the camera along +Z (Front), +X (Side), +Y (Top) from the target.
+ * - `leg()`: the leg sizes in force (shankLength_m, footLength_m) and the drawn boxes' extents along
+ *   e1 e2 e3 in metres, read from their geometry (shank_m, foot_m); null without WebGL.
+ * - `timing()`: the page's frame timing (FrameTiming.ts) for `npm run bench -- web`.
  */
 export interface PitattoTestHook {
   ready: boolean;
@@ -27,6 +34,9 @@ export interface PitattoTestHook {
   samples(): number;
   source(): string | null;
   plotPoints(): number;
+  camera(): number[] | null;
+  leg(): { shankLength_m: number; footLength_m: number; shank_m: number[]; foot_m: number[] } | null;
+  timing(): TimingSnapshot;
 }
 
 declare global {
@@ -49,6 +59,9 @@ export function installTestHook(source: TestHookSource): PitattoTestHook {
     samples: () => source.samples(),
     source: () => source.source(),
     plotPoints: () => source.plotPoints(),
+    camera: () => source.camera(),
+    leg: () => source.leg(),
+    timing: () => source.timing(),
   };
   window.__pitatto = hook;
   return hook;

@@ -13,7 +13,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { AxisArrow } from './AxisArrow.ts';
-import { LegModel, SOLE_BELOW_SENSOR_M } from './LegModel.ts';
+import { LegModel, type LegSize } from './LegModel.ts';
 import { ReferenceAxes } from './ReferenceAxes.ts';
 
 /** Fixed axis colours: e1 red, e2 green, e3 blue (style.css gives the legend the same). */
@@ -26,6 +26,19 @@ const FOV_MAX_DEG = 75;
 const ARROW_LENGTH_M = 0.3;
 const CAMERA_TARGET = new Vector3(0, -0.06, 0);
 const CAMERA_HOME = new Vector3(1.0, 0.32, 1.18);
+const CAMERA_DISTANCE_M = CAMERA_HOME.distanceTo(CAMERA_TARGET);
+
+/**
+ * Camera presets: the world direction from the target to the camera. World +Y is reference x₀
+ * (up the shank at rest), +Z reference y₀ (forward), +X reference z₀. "top" leans 0.001 toward the
+ * front so that "forward" is down on screen and the orbit has a defined azimuth.
+ */
+export const CAMERA_PRESETS = {
+  front: [0, 0, 1],
+  side: [1, 0, 0],
+  top: [0, 1, 0.001],
+} as const satisfies Record<string, readonly [number, number, number]>;
+export type CameraPreset = keyof typeof CAMERA_PRESETS;
 
 // scratch, so that setting an attitude and drawing allocate nothing
 const _m = new Matrix4();
@@ -56,6 +69,11 @@ export class AttitudeScene {
   private readonly e123 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
   private attitudeDirty = true;
   private frameId = 0;
+  /**
+   * Called after each animation-frame draw with performance.now() at its start and end (the
+   * page's timing for the bench); null by default.
+   */
+  onDrawn: ((start_ms: number, end_ms: number) => void) | null = null;
   private disposed = false;
 
   /** Creates the canvas inside `container` and fills it; throws when WebGL is unavailable. */
@@ -75,7 +93,7 @@ export class AttitudeScene {
     sun.position.set(1.2, 2.4, 1.8);
     this.scene.add(sun);
 
-    this.grid.position.y = -SOLE_BELOW_SENSOR_M;
+    this.grid.position.y = -this.leg.soleBelowSensor_m();
     this.scene.add(this.grid);
 
     // reference frame -> world: x -> +Y, y -> +Z, z -> +X (a proper rotation)
@@ -138,6 +156,34 @@ export class AttitudeScene {
     this.requestRender();
   }
 
+  /** Moves the camera to a preset direction (CAMERA_PRESETS) at the home distance, aimed at the home target. */
+  setCameraPreset(preset: CameraPreset): void {
+    const d = CAMERA_PRESETS[preset];
+    this.camera.position.set(d[0], d[1], d[2]).normalize().multiplyScalar(CAMERA_DISTANCE_M).add(CAMERA_TARGET);
+    this.controls.target.copy(CAMERA_TARGET);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** The camera's position and its orbit target in world coordinates: [px, py, pz, tx, ty, tz]. */
+  cameraPose(): number[] {
+    const p = this.camera.position;
+    const t = this.controls.target;
+    return [p.x, p.y, p.z, t.x, t.y, t.z];
+  }
+
+  /** Sets the shank and foot lengths (clamped to LEG_LIMITS); the floor grid follows the sole. */
+  setLegSize(size: Partial<LegSize>): void {
+    this.leg.setSize(size);
+    this.grid.position.y = -this.leg.soleBelowSensor_m();
+    this.requestRender();
+  }
+
+  /** The leg sizes in force and the drawn boxes' extents along e1 e2 e3 (metres). */
+  legBoxes(): LegSize & { shank_m: number[]; foot_m: number[] } {
+    return { ...this.leg.getSize(), ...this.leg.boxes() };
+  }
+
   /** Schedules one draw on the next animation frame (at most one is pending). */
   readonly requestRender = (): void => {
     if (this.frameId === 0 && !this.disposed) this.frameId = requestAnimationFrame(this.tick);
@@ -159,9 +205,11 @@ export class AttitudeScene {
 
   private readonly tick = (): void => {
     this.frameId = 0;
+    const start_ms = performance.now();
     // while damping settles, update() moves the camera and its 'change' asks for the next frame
     this.controls.update();
     this.render();
+    this.onDrawn?.(start_ms, performance.now());
   };
 
   private readonly resize = (): void => {
