@@ -1,5 +1,8 @@
 //! attitude.rs: E123 / quaternion conversions, the Rodrigues step, re-orthonormalisation, registration.
 #![allow(clippy::needless_range_loop)]
+mod common;
+
+use common::Rng;
 use pitatto_core::attitude::{cross, norm, register_at, relative, Quat, Rodrigues, Vec3, E123};
 use pitatto_core::reconstruct::{BiasMode, Mode, Params, Reconstructor, Sample};
 
@@ -11,19 +14,6 @@ macro_rules! assert_close {
     }};
 }
 
-/// xorshift64*: deterministic pseudo-random numbers in [-0.5, 0.5).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
-    }
-    fn vec(&mut self, scale: f64) -> Vec3 {
-        [self.next() * scale, self.next() * scale, self.next() * scale]
-    }
-}
 
 fn angle(a: &E123, b: &E123) -> f64 {
     a.angle_to(b)
@@ -38,11 +28,11 @@ fn orthonormal_after_a_million_random_steps() {
     ] {
         let p = Params { mode: Mode::Gyro, bias: BiasMode::None, rodrigues: variant, ..Params::default() };
         let mut r = Reconstructor::new(p);
-        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let mut rng = Rng::new(0x1234_5678_9abc_def1);
         let mut t = 0.0;
         for _ in 0..1_000_000 {
             let w = rng.vec(20.0); // up to 10 rad/s per axis
-            t += 0.01 * (1.0 + rng.next()); // 5..15 ms, jittered
+            t += 0.01 * (1.0 + rng.centered()); // 5..15 ms, jittered
             r.step(&Sample { time_s: t, gyro_rad_s: w, acc_m_s2: [0.0; 3] }).unwrap();
         }
         let e = r.attitude();
@@ -53,7 +43,7 @@ fn orthonormal_after_a_million_random_steps() {
 #[test]
 fn sensor_frame_step_does_not_amplify_orthonormality_error() {
     // without any re-orthonormalisation the error only adds up rounding (no multiplicative growth)
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     let mut e = E123::IDENTITY;
     for _ in 0..1_000_000 {
         e.rodrigues_step(rng.vec(20.0), 0.01, Rodrigues::Exact);
@@ -64,7 +54,7 @@ fn sensor_frame_step_does_not_amplify_orthonormality_error() {
 #[test]
 fn sensor_frame_and_reference_frame_forms_agree() {
     // the fast form E M and the paper's literal column-by-column form are the same map
-    let mut rng = Rng(31);
+    let mut rng = Rng::new(31);
     for variant in [Rodrigues::Exact, Rodrigues::OneSine] {
         for scale in [1e-4, 1.0, 40.0, 400.0] {
             // per-step angles from 1e-6 rad (series) to past 90 deg (libm, one-sine fallback)
@@ -87,7 +77,7 @@ fn orthonormalise_repairs_damage() {
         (1e-2, 6, 1e-14, "a badly damaged matrix converges over repeated calls"),
     ];
     for (scale, calls, tol, why) in cases {
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         let q = Quat::from_rotvec(rng.vec(4.0));
         let mut e = E123::from_quat(q);
         for c in e.e.iter_mut() {
@@ -135,7 +125,7 @@ fn single_axis_closed_forms() {
 #[test]
 fn one_step_equals_sensor_frame_rotation() {
     // E' = E Rot_sensor(w dt): the paper's reference-frame axis r = E w / |w| is the same rotation
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for _ in 0..1000 {
         let e0 = E123::from_quat(Quat::from_rotvec(rng.vec(6.0)));
         let w = rng.vec(10.0);
@@ -149,7 +139,7 @@ fn one_step_equals_sensor_frame_rotation() {
 
 #[test]
 fn exact_and_one_sine_agree() {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let (mut a, mut b) = (E123::IDENTITY, E123::IDENTITY);
     for _ in 0..200_000 {
         let w = rng.vec(10.0);
@@ -207,7 +197,7 @@ fn quaternion_round_trip() {
 
 #[test]
 fn columns_are_orthonormal_and_right_handed() {
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..100 {
         let e = E123::from_quat(Quat::from_rotvec(rng.vec(6.0)));
         let c = cross(e.e[0], e.e[1]);
@@ -219,7 +209,7 @@ fn columns_are_orthonormal_and_right_handed() {
 }
 
 fn series(n: usize, seed: u64) -> Vec<E123> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut e = E123::from_quat(Quat::from_rotvec(rng.vec(6.0)));
     (0..n)
         .map(|_| {

@@ -1,20 +1,12 @@
 //! reconstruct.rs: streaming and batch reconstruction, state save/restore, bad input, gaps, bias modes, 6d.
 mod common;
 
+use common::Rng;
 use pitatto_core::attitude::{Quat, Rodrigues, Vec3, E123};
 use pitatto_core::reconstruct::{
     reconstruct, BiasMode, ErrorKind, Mode, Params, Reconstructor, Sample, FLAG_FIRST, FLAG_GAP, FLAG_REST,
 };
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
-    }
-}
 
 const G: f64 = 9.81;
 
@@ -29,7 +21,7 @@ fn simulate(
     noise: f64,
     seed: u64,
 ) -> (Vec<Sample>, Vec<E123>) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let n = (secs * rate_hz) as usize;
     let dt = 1.0 / rate_hz;
     let mut truth = E123::IDENTITY;
@@ -43,14 +35,14 @@ fn simulate(
         }
         let a = truth.rotate_inv([0.0, 0.0, G]);
         let gm = [
-            w[0] / (1.0 + scale[0]) + bias[0] + noise * rng.next(),
-            w[1] / (1.0 + scale[1]) + bias[1] + noise * rng.next(),
-            w[2] / (1.0 + scale[2]) + bias[2] + noise * rng.next(),
+            w[0] / (1.0 + scale[0]) + bias[0] + noise * rng.centered(),
+            w[1] / (1.0 + scale[1]) + bias[1] + noise * rng.centered(),
+            w[2] / (1.0 + scale[2]) + bias[2] + noise * rng.centered(),
         ];
         s.push(Sample {
             time_s: t,
             gyro_rad_s: gm,
-            acc_m_s2: [a[0] + 0.02 * rng.next(), a[1] + 0.02 * rng.next(), a[2] + 0.02 * rng.next()],
+            acc_m_s2: [a[0] + 0.02 * rng.centered(), a[1] + 0.02 * rng.centered(), a[2] + 0.02 * rng.centered()],
         });
         tr.push(truth);
     }
@@ -188,7 +180,7 @@ fn gaps_hold_the_attitude_and_are_flagged() {
 #[test]
 fn jittered_timestamps_integrate_exactly() {
     // a constant rate with jittered, uneven intervals: the angle is rate * (t_last - t_first)
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     let w = [0.3, -0.2, 0.6];
     let wn = (0.09f64 + 0.04 + 0.36).sqrt();
     for (jitter, why) in [(0.0, "regular 100 Hz"), (0.8, "+-40% jitter"), (1.9, "+-95% jitter, nearly repeated times")]
@@ -198,7 +190,7 @@ fn jittered_timestamps_integrate_exactly() {
         let mut t = 0.0;
         for _ in 0..1000 {
             r.step(&Sample { time_s: t, gyro_rad_s: w, acc_m_s2: [0.0; 3] }).unwrap();
-            t += 0.01 * (1.0 + jitter * rng.next());
+            t += 0.01 * (1.0 + jitter * rng.centered());
         }
         let t_last = r.state().last_time_s;
         let want = E123::from_quat(Quat::from_rotvec([w[0] * t_last, w[1] * t_last, w[2] * t_last]));

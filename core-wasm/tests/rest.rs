@@ -1,16 +1,10 @@
 //! rest.rs: rest detection and the offline bias track.
 #![allow(clippy::too_many_arguments, clippy::type_complexity)]
+mod common;
+
+use common::Rng;
 use pitatto_core::rest::{BiasTrack, RestDetector, RestEvent, RestParams, RestSegment};
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
-    }
-}
 
 /// Feed `secs` of a signal at `rate_hz`; returns (rest samples, last running mean).
 fn feed(
@@ -29,8 +23,8 @@ fn feed(
     for k in 0..n {
         let t = t0 + k as f64 * dt;
         let g =
-            [gyro[0] + gyro_noise * rng.next(), gyro[1] + gyro_noise * rng.next(), gyro[2] + gyro_noise * rng.next()];
-        let a = [acc_noise * rng.next(), acc_noise * rng.next(), 9.81 + acc_noise * rng.next()];
+            [gyro[0] + gyro_noise * rng.centered(), gyro[1] + gyro_noise * rng.centered(), gyro[2] + gyro_noise * rng.centered()];
+        let a = [acc_noise * rng.centered(), acc_noise * rng.centered(), 9.81 + acc_noise * rng.centered()];
         if d.update(t, g, a) == RestEvent::Rest {
             rest += 1;
         }
@@ -52,7 +46,7 @@ fn rest_detection_cases() {
     ];
     for (g, gn, an, secs, want, why) in cases {
         let mut d = RestDetector::new(RestParams::default());
-        let mut rng = Rng(17);
+        let mut rng = Rng::new(17);
         let (rest, mean) = feed(&mut d, 0.0, secs, 100.0, g, gn, an, &mut rng);
         assert_eq!(rest > 0, want, "{why}: {rest} rest samples");
         if want {
@@ -70,7 +64,7 @@ fn rest_detection_cases() {
 #[test]
 fn rest_ends_with_a_segment() {
     let mut d = RestDetector::new(RestParams::default());
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let b = [0.01, 0.0, -0.01];
     feed(&mut d, 0.0, 4.0, 100.0, b, 0.005, 0.02, &mut rng);
     assert!(d.at_rest(), "still for 4 s: at rest");
@@ -122,13 +116,13 @@ fn bias_track_interpolates_between_rests() {
 fn detect_finds_every_rest() {
     // rest 3 s, move 2 s, rest 3 s, move 2 s, rest 3 s (to the end)
     let mut v = Vec::new();
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     let dt = 0.01;
     let biases = [[0.001, 0.0, 0.0], [0.002, 0.0, 0.0], [0.003, 0.0, 0.0]];
     let mut t = 0.0;
     for (i, b) in biases.iter().enumerate() {
         for _ in 0..300 {
-            v.push((t, [b[0] + 0.002 * rng.next(), 0.002 * rng.next(), 0.002 * rng.next()], [0.0, 0.0, 9.81]));
+            v.push((t, [b[0] + 0.002 * rng.centered(), 0.002 * rng.centered(), 0.002 * rng.centered()], [0.0, 0.0, 9.81]));
             t += dt;
         }
         if i < 2 {

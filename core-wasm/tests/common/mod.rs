@@ -102,6 +102,14 @@ impl Rng {
         self.0 ^= self.0 >> 27;
         self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
     }
+    /// Uniform in [-0.5, 0.5).
+    pub fn centered(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+    }
+    /// Three centered values, each times `scale`.
+    pub fn vec(&mut self, scale: f64) -> [f64; 3] {
+        [self.centered() * scale, self.centered() * scale, self.centered() * scale]
+    }
     pub fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n as u64) as usize
     }
