@@ -265,7 +265,12 @@ fn main() {
         match a.as_str() {
             "--vqf" => vqf = Some(args.next().unwrap_or_else(|| usage_exit("--vqf needs a folder"))),
             "--modes" => {
-                modes = args.next().unwrap_or_else(|| usage_exit("--modes needs a list")).split(',').map(String::from).collect()
+                modes = args
+                    .next()
+                    .unwrap_or_else(|| usage_exit("--modes needs a list"))
+                    .split(',')
+                    .map(String::from)
+                    .collect()
             }
             _ if a.starts_with('-') => usage_exit(&format!("unknown option '{a}'")),
             _ if data.is_none() => data = Some(a),
@@ -310,7 +315,10 @@ fn main() {
     let tune = |i: usize| i % 2 == 0;
     let check = |i: usize| i % 2 == 1;
     for (m, ms) in &per {
-        println!("\n## {m}\n{:40} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}", "trial", "W10", "W10h", "W60", "W60h", "tot", "inc", "inc_hf");
+        println!(
+            "\n## {m}\n{:40} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
+            "trial", "W10", "W10h", "W60", "W60h", "tot", "inc", "inc_hf"
+        );
         for (t, x) in trials.iter().zip(ms) {
             println!(
                 "{:40} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2}",
@@ -330,7 +338,10 @@ fn main() {
         );
     }
     println!("\n## means over {} trials (deg); tune = even trials, check = odd trials", trials.len());
-    println!("{:24} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | tune W10 W60 inc | check W10 W60 inc", "mode", "W10", "W60", "W60h", "tot", "inc", "inc_hf");
+    println!(
+        "{:24} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | tune W10 W60 inc | check W10 W60 inc",
+        "mode", "W10", "W60", "W60h", "tot", "inc", "inc_hf"
+    );
     for (m, ms) in &per {
         println!(
             "{:24} {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2} | {:5.2} {:5.2} {:5.2} | {:5.2} {:5.2} {:5.2}",
