@@ -14,7 +14,6 @@ macro_rules! assert_close {
     }};
 }
 
-
 fn angle(a: &E123, b: &E123) -> f64 {
     a.angle_to(b)
 }

@@ -7,7 +7,6 @@ use pitatto_core::reconstruct::{
     reconstruct, BiasMode, ErrorKind, Mode, Params, Reconstructor, Sample, FLAG_FIRST, FLAG_GAP, FLAG_REST,
 };
 
-
 const G: f64 = 9.81;
 
 /// Simulated recording: piecewise-constant true rate per sample, gyro = true / (1 + scale) + bias + noise,

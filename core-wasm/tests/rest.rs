@@ -5,7 +5,6 @@ mod common;
 use common::Rng;
 use pitatto_core::rest::{BiasTrack, RestDetector, RestEvent, RestParams, RestSegment};
 
-
 /// Feed `secs` of a signal at `rate_hz`; returns (rest samples, last running mean).
 fn feed(
     d: &mut RestDetector,
@@ -22,8 +21,11 @@ fn feed(
     let mut rest = 0;
     for k in 0..n {
         let t = t0 + k as f64 * dt;
-        let g =
-            [gyro[0] + gyro_noise * rng.centered(), gyro[1] + gyro_noise * rng.centered(), gyro[2] + gyro_noise * rng.centered()];
+        let g = [
+            gyro[0] + gyro_noise * rng.centered(),
+            gyro[1] + gyro_noise * rng.centered(),
+            gyro[2] + gyro_noise * rng.centered(),
+        ];
         let a = [acc_noise * rng.centered(), acc_noise * rng.centered(), 9.81 + acc_noise * rng.centered()];
         if d.update(t, g, a) == RestEvent::Rest {
             rest += 1;
@@ -122,7 +124,11 @@ fn detect_finds_every_rest() {
     let mut t = 0.0;
     for (i, b) in biases.iter().enumerate() {
         for _ in 0..300 {
-            v.push((t, [b[0] + 0.002 * rng.centered(), 0.002 * rng.centered(), 0.002 * rng.centered()], [0.0, 0.0, 9.81]));
+            v.push((
+                t,
+                [b[0] + 0.002 * rng.centered(), 0.002 * rng.centered(), 0.002 * rng.centered()],
+                [0.0, 0.0, 9.81],
+            ));
             t += dt;
         }
         if i < 2 {
