@@ -1,8 +1,15 @@
-# Pitatto firmware, host side: the core's tests and the virtual sensor.
+# Pitatto firmware: the core's tests, the virtual sensor, the AVR port and
+# its simavr harness, the Cortex-M0 port under QEMU.
 #
-#   make test        build and run every host test (core, then ports/host)
+#   make test        build and run every test: core, ports/host, AVR (simavr), M0 (QEMU)
 #   make test-core   only the core's tests (firmware/tests)
 #   make sim         build build/pitatto-sim from core/*.c + ports/host/*.c
+#   make avr         build build/avr/pitatto.elf and .hex (ATmega328P, 8 MHz) and print its size
+#   make flash PORT=/dev/ttyUSB0   write the hex with avrdude (see README.md)
+#   make sim-avr     build build/pitatto-avr-sim (the firmware in simavr) and the ELF it runs
+#   make bench-avr   cycles, sizes and accuracy on the BROAD trials (BROAD=dir)
+#   make m0          build build/m0/pitatto-m0.elf (Cortex-M0, BBC micro:bit in QEMU)
+#   make test-avr / test-m0   only those ports' tests
 #   make clean
 #
 # Everything is built in build/. Dependencies come from the compiler (-MMD),
@@ -44,7 +51,7 @@ ARGS_host_test_sim := $(SIM)
 DEPS := $(CORE_OBJ:.o=.d) $(TEST_HELPER_OBJ:.o=.d) $(TEST_SRC:%.c=$(BUILD)/%.d) \
         $(HOST_OBJ:.o=.d) $(HOST_TEST_SRC:%.c=$(BUILD)/%.d)
 
-.PHONY: all test test-core sim clean
+.PHONY: all test test-core sim avr flash sim-avr bench-avr test-avr m0 test-m0 clean
 # keep the objects that pattern rules make along the way
 .SECONDARY:
 
@@ -59,6 +66,9 @@ define run_tests
 		case "$$t" in \
 		$(BUILD)/test_vectors) $$t $(ARGS_test_vectors) || status=1 ;; \
 		$(BUILD)/host_test_sim) $$t $(ARGS_host_test_sim) || status=1 ;; \
+		$(BUILD)/test_avr_sim) $$t $(ARGS_test_avr_sim) || status=1 ;; \
+		$(BUILD)/test_avr_fixed) $$t $(ARGS_test_avr_fixed) || status=1 ;; \
+		$(BUILD)/test_m0) $$t $(ARGS_test_m0) || status=1 ;; \
 		*) $$t || status=1 ;; \
 		esac; \
 	done; exit $$status
@@ -67,8 +77,8 @@ endef
 test-core: $(TEST_BIN)
 	$(call run_tests,$(TEST_BIN))
 
-test: $(TEST_BIN) $(if $(HOST_TEST_SRC),$(SIM) $(HOST_TEST_BIN))
-	$(call run_tests,$(TEST_BIN) $(HOST_TEST_BIN))
+test: $(TEST_BIN) $(if $(HOST_TEST_SRC),$(SIM) $(HOST_TEST_BIN)) avr-test-programs m0-test-programs
+	$(call run_tests,$(TEST_BIN) $(HOST_TEST_BIN) $(AVR_TEST_RUN) $(M0_TEST_RUN))
 
 $(BUILD)/%.o: %.c
 	@mkdir -p $(@D)
@@ -83,6 +93,166 @@ $(BUILD)/host_test_%: $(BUILD)/ports/host/test_%.o $(HOST_MODULE_OBJ) $(CORE_OBJ
 $(SIM): $(CORE_OBJ) $(HOST_OBJ)
 	@test -n "$(HOST_SRC)" || { echo "sim: no sources in ports/host" >&2; exit 1; }
 	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
+
+# ---- AVR port: ATmega328P at 8 MHz (avr-gcc), and its simavr harness ----
+
+AVR_CC ?= avr-gcc
+AVR_OBJCOPY ?= avr-objcopy
+AVR_SIZE ?= avr-size
+AVRDUDE ?= avrdude
+PORT ?= /dev/ttyUSB0
+AVRDUDE_PROGRAMMER ?= arduino
+AVRDUDE_BAUD ?= 57600
+AVR_BUILD := $(BUILD)/avr
+# the core's fixed-point hooks that ports/avr/fixed.S supplies (config.h)
+AVR_HOOKS := -DFIXED_PORT_MUL_Q30 -DQUAT_PORT_MAC_Q29 -DQUAT_PORT_UNIT_FIX_Q30 -DQUAT_PORT_TO_E123_Q14 \
+             -DTRACKER_PORT_STEP
+AVR_FLAGS := -mmcu=atmega328p -DF_CPU=8000000UL
+AVR_CFLAGS := $(AVR_FLAGS) -std=c99 -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(AVR_HOOKS)
+AVR_LDFLAGS := $(AVR_FLAGS) -Wl,--gc-sections
+AVR_PORT_SRC := $(filter-out ports/avr/test_%.c,$(wildcard ports/avr/*.c))
+AVR_CORE_OBJ := $(CORE_SRC:%.c=$(AVR_BUILD)/%.o)
+AVR_FIXED_OBJ := $(AVR_BUILD)/ports/avr/fixed.o
+AVR_OBJ := $(AVR_CORE_OBJ) $(AVR_PORT_SRC:%.c=$(AVR_BUILD)/%.o) $(AVR_FIXED_OBJ) $(AVR_BUILD)/ports/avr/uart_isr.o $(AVR_BUILD)/ports/avr/twi_isr.o
+AVR_ELF := $(AVR_BUILD)/pitatto.elf
+AVR_HEX := $(AVR_BUILD)/pitatto.hex
+# the same firmware at 9600 baud (an HM-10 at its default): the backpressure test
+AVR_ELF_9600 := $(AVR_BUILD)/pitatto-9600.elf
+# the kernel test: fixed.S against the portable C on random and edge operands
+AVR_FIXED_TEST := $(AVR_BUILD)/test_fixed.elf
+
+$(AVR_BUILD)/%.o: %.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(AVR_BUILD)/%.o: %.S
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_FLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(AVR_BUILD)/uart-9600.o: ports/avr/uart.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_CFLAGS) -DBOARD_BAUD=9600UL $(DEPFLAGS) -c $< -o $@
+
+# the portable quat.c and tracker.c, renamed, as the references in test_fixed
+# (tracker.c's tables keep their names: fixed.S reads them)
+AVR_REF_QUAT := -Dquat_mac_q29=ref_quat_mac_q29 -Dquat_unit_fix_q30=ref_quat_unit_fix_q30 \
+	-Dquat_products_q30=ref_quat_products_q30 -Dquat_to_e123_q30=ref_quat_to_e123_q30 \
+	-Dquat_to_e123_q14=ref_quat_to_e123_q14
+AVR_REF_TRACKER := -Dtracker_init=ref_tracker_init \
+	-Dtracker_reset=ref_tracker_reset -Dtracker_refresh=ref_tracker_refresh \
+	-Dtracker_update=ref_tracker_update -Dtracker_step=ref_tracker_step \
+	-Dtracker_get_e123_q14=ref_tracker_get_e123_q14 -Dtracker_get_quat_q14=ref_tracker_get_quat_q14
+$(AVR_BUILD)/ref_quat.o: core/quat.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(filter-out $(AVR_HOOKS),$(AVR_CFLAGS)) $(AVR_REF_QUAT) $(DEPFLAGS) -c $< -o $@
+
+$(AVR_BUILD)/ref_tracker.o: core/tracker.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(filter-out $(AVR_HOOKS),$(AVR_CFLAGS)) $(AVR_REF_QUAT) $(AVR_REF_TRACKER) $(DEPFLAGS) -c $< -o $@
+
+$(AVR_BUILD)/ports/avr/test_fixed.o: ports/avr/test_fixed.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(filter-out $(AVR_HOOKS),$(AVR_CFLAGS)) $(DEPFLAGS) -c $< -o $@
+
+$(AVR_ELF): $(AVR_OBJ)
+	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
+
+$(AVR_ELF_9600): $(filter-out $(AVR_BUILD)/ports/avr/uart.o,$(AVR_OBJ)) $(AVR_BUILD)/uart-9600.o
+	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
+
+$(AVR_FIXED_TEST): $(AVR_BUILD)/ports/avr/test_fixed.o $(AVR_BUILD)/ref_quat.o $(AVR_BUILD)/ref_tracker.o $(AVR_FIXED_OBJ)
+	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
+
+$(AVR_HEX): $(AVR_ELF)
+	$(AVR_OBJCOPY) -O ihex -R .eeprom $< $@
+
+avr: $(AVR_ELF) $(AVR_HEX)
+	@$(AVR_SIZE) $(AVR_ELF)
+
+flash: $(AVR_HEX)
+	$(AVRDUDE) -p m328p -c $(AVRDUDE_PROGRAMMER) -P $(PORT) -b $(AVRDUDE_BAUD) -D -U flash:w:$(AVR_HEX):i
+
+# the harness: host C on libsimavr, with the portable core for the replica
+SIM_AVR := $(BUILD)/pitatto-avr-sim
+SIM_AVR_BENCH := $(BUILD)/pitatto-avr-bench
+SIM_CFLAGS := $(filter-out -std=c99,$(CFLAGS)) -std=gnu99 -I/usr/include/simavr
+SIM_LDLIBS := -lsimavr -lsimavrparts -lm
+SIM_MODULES := $(filter-out sim/main.c sim/bench.c sim/test_%.c,$(wildcard sim/*.c))
+SIM_MODULE_OBJ := $(SIM_MODULES:%.c=$(BUILD)/%.o)
+
+$(BUILD)/sim/%.o: sim/%.c
+	@mkdir -p $(@D)
+	$(CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(SIM_AVR): $(BUILD)/sim/main.o $(SIM_MODULE_OBJ) $(CORE_OBJ)
+	$(CC) $(SIM_CFLAGS) $^ -o $@ $(SIM_LDLIBS)
+
+$(SIM_AVR_BENCH): $(BUILD)/sim/bench.o $(SIM_MODULE_OBJ) $(CORE_OBJ)
+	$(CC) $(SIM_CFLAGS) $^ -o $@ $(SIM_LDLIBS)
+
+$(BUILD)/test_avr_sim: $(BUILD)/sim/test_avr_sim.o $(SIM_MODULE_OBJ) $(CORE_OBJ) $(BUILD)/tests/check.o
+	$(CC) $(SIM_CFLAGS) $^ -o $@ $(SIM_LDLIBS)
+
+$(BUILD)/test_avr_fixed: $(BUILD)/sim/test_avr_fixed.o $(SIM_MODULE_OBJ) $(CORE_OBJ) $(BUILD)/tests/check.o
+	$(CC) $(SIM_CFLAGS) $^ -o $@ $(SIM_LDLIBS)
+
+sim-avr: $(SIM_AVR) $(AVR_ELF)
+
+BROAD ?= /work/shared/data/broad
+bench-avr: $(SIM_AVR_BENCH) $(AVR_ELF) $(M0_ELF) $(BUILD)/test_m0
+	$(SIM_AVR_BENCH) $(BROAD)
+
+# the AVR tests and what they run
+ARGS_test_avr_fixed := $(AVR_FIXED_TEST)
+ARGS_test_avr_sim := $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) ../tests/vectors
+AVR_TEST_RUN := $(BUILD)/test_avr_fixed $(BUILD)/test_avr_sim
+avr-test-programs: $(AVR_TEST_RUN) $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) $(AVR_FIXED_TEST) $(AVR_HEX)
+
+test-avr: avr-test-programs
+	$(call run_tests,$(AVR_TEST_RUN))
+
+.PHONY: avr-test-programs m0-test-programs
+
+DEPS += $(AVR_OBJ:.o=.d) $(AVR_BUILD)/uart-9600.d $(AVR_BUILD)/ref_quat.d $(AVR_BUILD)/ref_tracker.d $(AVR_BUILD)/ports/avr/test_fixed.d \
+        $(BUILD)/sim/main.d $(BUILD)/sim/bench.d $(BUILD)/sim/test_avr_sim.d $(BUILD)/sim/test_avr_fixed.d \
+        $(SIM_MODULE_OBJ:.o=.d)
+
+# ---- Cortex-M0 port: the same core on a BBC micro:bit (nRF51) in QEMU ----
+
+M0_CC ?= arm-none-eabi-gcc
+M0_BUILD := $(BUILD)/m0
+M0_FLAGS := -mcpu=cortex-m0 -mthumb
+M0_CFLAGS := $(M0_FLAGS) -std=c99 -O2 -ffreestanding -Wall -Wextra -Werror -ffunction-sections -fdata-sections
+M0_LDFLAGS := $(M0_FLAGS) -nostartfiles -T ports/qemu-m0/m0.ld -Wl,--gc-sections
+M0_PORT_SRC := $(filter-out ports/qemu-m0/test_%.c,$(wildcard ports/qemu-m0/*.c))
+M0_OBJ := $(CORE_SRC:%.c=$(M0_BUILD)/%.o) $(M0_PORT_SRC:%.c=$(M0_BUILD)/%.o)
+M0_ELF := $(M0_BUILD)/pitatto-m0.elf
+
+$(M0_BUILD)/%.o: %.c
+	@mkdir -p $(@D)
+	$(M0_CC) $(M0_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(M0_ELF): $(M0_OBJ) ports/qemu-m0/m0.ld
+	$(M0_CC) $(M0_LDFLAGS) $(M0_OBJ) -o $@ -lc -lgcc
+
+m0: $(M0_ELF)
+	@arm-none-eabi-size $(M0_ELF)
+
+$(BUILD)/test_m0: $(BUILD)/ports/qemu-m0/test_m0.o $(BUILD)/sim/replica.o $(CORE_OBJ) $(BUILD)/tests/check.o
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/ports/qemu-m0/test_m0.o: ports/qemu-m0/test_m0.c
+	@mkdir -p $(@D)
+	$(CC) $(filter-out -std=c99,$(CFLAGS)) -std=gnu99 $(DEPFLAGS) -c $< -o $@
+
+ARGS_test_m0 := $(M0_ELF)
+M0_TEST_RUN := $(BUILD)/test_m0
+m0-test-programs: $(M0_TEST_RUN) $(M0_ELF)
+
+test-m0: m0-test-programs
+	$(call run_tests,$(M0_TEST_RUN))
+
+DEPS += $(M0_OBJ:.o=.d) $(BUILD)/ports/qemu-m0/test_m0.d
 
 clean:
 	rm -rf $(BUILD)

@@ -4,10 +4,11 @@
 cobs_result_t cobs_encode(uint8_t *out, size_t out_cap, const uint8_t *in, size_t len)
 {
     cobs_result_t r = { 0u, COBS_OK };
-    size_t code_at = 0u; /* where the open block's code byte goes */
-    size_t at = 1u;      /* next data byte position */
-    uint8_t code = 1u;   /* open block length + 1 */
-    size_t i;
+    uint8_t *code_at = out;       /* where the open block's code byte goes */
+    uint8_t *at = out + 1;        /* next data byte position */
+    uint8_t *const end = out + out_cap;
+    const uint8_t *const in_end = in + len;
+    uint8_t code = 1u;            /* open block length + 1 */
 
     if (out == NULL || (in == NULL && len != 0u)) {
         r.status = COBS_NULL_POINTER;
@@ -17,34 +18,34 @@ cobs_result_t cobs_encode(uint8_t *out, size_t out_cap, const uint8_t *in, size_
         r.status = COBS_OUT_OVERFLOW;
         return r;
     }
-    for (i = 0u; i < len; i++) {
-        if (at >= out_cap) {
+    while (in != in_end) {
+        const uint8_t b = *in++;
+        if (at >= end) {
             r.status = COBS_OUT_OVERFLOW;
             break;
         }
-        if (in[i] == 0u) {
+        if (b == 0u) {
             /* a zero closes the block */
-            out[code_at] = code;
+            *code_at = code;
             code_at = at++;
             code = 1u;
         } else {
-            out[at++] = in[i];
-            code++;
-            if (code == 0xFFu) {
+            *at++ = b;
+            if (++code == 0xFFu) {
                 /* 254 data bytes: close the block without a zero */
-                out[code_at] = code;
+                *code_at = code;
                 code_at = at++;
                 code = 1u;
             }
         }
     }
-    if (code_at >= out_cap) {
+    if (code_at >= end) {
         r.status = COBS_OUT_OVERFLOW;
         r.out_len = out_cap;
         return r;
     }
-    out[code_at] = code;
-    r.out_len = at < out_cap ? at : out_cap;
+    *code_at = code;
+    r.out_len = at < end ? (size_t)(at - out) : out_cap;
     return r;
 }
 

@@ -59,6 +59,7 @@ int device_init(device_t *d, const device_settings_t *s)
     d->event_seq = 0u;
     d->samples_since_info = 0u;
     d->ranges = FRAME_RANGES(gyro_code, accel_code);
+    d->status = 0u;
     return 0;
 }
 
@@ -77,6 +78,7 @@ static size_t encode(device_t *d, const int16_t gyro_counts[3], const int16_t ac
 {
     size_t n;
     int i;
+    d->status = status;
     if (d->settings.compact) {
         frame_compact_t f;
         f.seq = d->sample_seq;
@@ -120,7 +122,7 @@ size_t device_sample(device_t *d, const int16_t gyro_counts[3], const int16_t ac
     for (i = 0; i < 3; i++) {
         rate_q8[i] = (int32_t)gyro_counts[i] * 256 - d->bias_q8[i];
     }
-    tracker_update(&d->tracker, rate_q8);
+    tracker_step(&d->tracker, rate_q8);
 
     if (rest_is_resting(&d->rest)) {
         status |= FRAME_STATUS_RESTING;
@@ -188,7 +190,13 @@ void device_get_bias_q8(const device_t *d, int32_t bias_q8[3])
     }
 }
 
-const tracker_t *device_tracker(const device_t *d)
+uint8_t device_status(const device_t *d)
 {
+    return d->status;
+}
+
+const tracker_t *device_tracker(device_t *d)
+{
+    tracker_refresh(&d->tracker);
     return &d->tracker;
 }

@@ -41,6 +41,7 @@ typedef struct {
     uint16_t event_seq;
     uint16_t samples_since_info;
     uint8_t ranges;
+    uint8_t status; /* of the last sample frame */
 } device_t;
 
 #define DEVICE_BOOT_MAX (1u + 2u * FRAME_MAX_WIRE)
@@ -73,9 +74,15 @@ size_t device_info(device_t *d, uint32_t time_us, uint8_t out[FRAME_MAX_WIRE]);
 size_t device_event(device_t *d, uint8_t kind, int32_t value, uint32_t time_us,
                     uint8_t out[FRAME_MAX_WIRE]);
 
+/* FRAME_STATUS_* bits of the last sample frame (0 before the first), e.g.
+ * for a status LED. */
+uint8_t device_status(const device_t *d);
+
 /* For tests: the bias (Q8 counts) removed at the last sample. */
 void device_get_bias_q8(const device_t *d, int32_t bias_q8[3]);
 
-const tracker_t *device_tracker(const device_t *d);
+/* The device's tracker, with its Q30 E123 brought up to date (device_sample
+ * advances the attitude without rebuilding it: the frame needs only Q14). */
+const tracker_t *device_tracker(device_t *d);
 
 #endif

@@ -1,7 +1,7 @@
 /* Fixed-point formats and the few multiply helpers every core module uses.
  *
- * All multiplies in core/ go through these helpers so that a port can swap
- * the 32 x 32 -> 64-bit multiply for a faster one (see config.h).
+ * All multiplies in core/ go through these helpers (and quat.h) so that a
+ * port can swap them for faster code that returns the same bits (config.h).
  * Signed right shifts are assumed arithmetic (true for gcc, clang,
  * avr-gcc and arm-none-eabi-gcc); the check below stops a build where not. */
 #ifndef PITATTO_FIXED_H
@@ -21,8 +21,8 @@ typedef int16_t q14_t; /* Q1.14: 1.0 = 2^14, range [-2, 2) */
 #define Q14_ONE ((q14_t)16384)
 
 /* The one primitive: signed 32 x 32 -> 64-bit product. */
-#ifdef FIXED_MUL_32X32
-#define fixed_mul_32x32(a, b) FIXED_MUL_32X32((a), (b))
+#ifdef FIXED_PORT_MUL_32X32
+int64_t fixed_mul_32x32(int32_t a, int32_t b);
 #else
 static inline int64_t fixed_mul_32x32(int32_t a, int32_t b)
 {
@@ -31,8 +31,8 @@ static inline int64_t fixed_mul_32x32(int32_t a, int32_t b)
 #endif
 
 /* Signed 16 x 16 -> 32-bit product (one hardware multiply on most cores). */
-#ifdef FIXED_MUL_16X16
-#define fixed_mul_16x16(a, b) FIXED_MUL_16X16((a), (b))
+#ifdef FIXED_PORT_MUL_16X16
+int32_t fixed_mul_16x16(int16_t a, int16_t b);
 #else
 static inline int32_t fixed_mul_16x16(int16_t a, int16_t b)
 {
@@ -53,15 +53,21 @@ static inline int32_t fixed_shr_round32(int32_t v, unsigned shift)
 }
 
 /* Q30 product, rounded to nearest; the caller keeps |a * b| < 2. */
+#ifdef FIXED_PORT_MUL_Q30
+q30_t q30_mul(q30_t a, q30_t b);
+#else
 static inline q30_t q30_mul(q30_t a, q30_t b)
 {
     return (q30_t)fixed_shr_round(fixed_mul_32x32(a, b), 30u);
 }
+#endif
 
 /* Q30 -> Q14, rounded to nearest and clamped to [-32768, 32767]. */
 static inline q14_t q30_to_q14(q30_t x)
 {
-    int32_t r = ((x >> 15) + 1) >> 1; /* = floor((x + 2^15) / 2^16), in 32 bits */
+    /* floor((x + 2^15) / 2^16) without overflow: the high half plus bit 15
+     * (shifts by whole bytes, so 8-bit cores need no shift loop) */
+    int32_t r = (x >> 16) + (int32_t)((uint16_t)x >> 15);
     if (r > INT16_MAX) {
         return INT16_MAX;
     }

@@ -2,70 +2,73 @@
  *
  * Derivation. Per sample the body turns by phi = rate * k (rad), theta = |phi|.
  * The paper rotates each axis e_i about r = E w_hat by theta:
- *   p' = (r.p) r + (p - (r.p) r) cos(theta) + (r x p) sin(theta).
- * With p = e_i: r.e_i = w_hat_i and r x e_i = E (w_hat x u_i), so all three
- * together are E <- E R, R = I + a [phi]x + b [phi]x^2 (body-frame Rodrigues),
- *   a = sin(theta) / theta,  b = (1 - cos(theta)) / theta^2.
- * Half-angle form, x = theta / 2, h = x^2 = theta^2 / 4:
- *   s = sin(x) / x              (the one sine per sample, a series in h),
- *   cos(x) = sqrt(1 - sin^2 x) = sqrt(1 - h s^2)   (the paper's cos from sin,
- *            by its binomial series: h s^2 = sin^2(x) <= 0.09),
- *   a = 2 sin(x) cos(x) / (2x) = s cos(x),   b = 2 sin^2(x) / (4 x^2) = s^2 / 2.
- * Neither theta nor 1/theta is needed: only theta^2 = phi.phi, so no square
- * root and no division per sample, and theta = 0 is not a special case.
+ *   p' = (r.p) r + (p - (r.p) r) cos(theta) + (r x p) sin(theta),
+ * which for all three axes together is E <- E R(phi), R the body-frame
+ * rotation. The same rotation, written with its Euler-Rodrigues parameters
+ * (half angle x = theta / 2), is the unit quaternion
+ *   dq = (cos x, (sin(x) / x) phi / 2),   and   q <- q (x) dq,   E = R(q).
+ * Only x^2 = (phi / 2).(phi / 2) is needed, so no square root, no division,
+ * and theta = 0 is not a special case; cos x and sin(x)/x are short series
+ * in x^2 with as many terms as this x needs (1 to 4, thresholds below).
  *
- * The rounding remainder of each axis' phi (below one Q30 LSB, 1e-9 rad) is
- * carried into the next sample, so a steady slow rate integrates without a
- * systematic drift from rounding the same way every sample.
+ * Why a quaternion under E123, measured on an ATmega328P: rotating e1 e2 by
+ * E (I + M) and rebuilding e3 = e1 x e2 costs 24 full 32 x 32 products per
+ * sample plus 10 to build M; the quaternion step costs 16 products (8 with
+ * the Howell-Lafon form, ports/avr) with one small operand, and E = R(q) is
+ * only needed when someone reads it (the wire's Q14 copy costs twelve
+ * 16 x 16 products). E is rebuilt from q, so its rounding never accumulates,
+ * and E is orthonormal to the rounding of q.
  *
- * Then re-orthonormalise to first order (errors are ~1e-9 per sample):
- *   e1 <- e1 (3 - e1.e1)/2 - (e1.e2)/2 e2,  e2 likewise,  e3 = e1 x e2.
+ * Fixed point. d = dq - 1 is formed in Q29 (a small operand: three bytes up
+ * to about 180 dps) as phi / 2 scaled by sin(x) / x, the sinc folded into the
+ * scale k (one product instead of three), each axis' rounding remainder
+ * carried to the next sample, and likewise for w = cos x - 1: a slow steady
+ * rate integrates without drift from rounding the same way every sample, and
+ * the turn so far is exact to half a Q29 LSB (1e-9 rad). x^2 only feeds the
+ * second-order terms, so it comes from the rates rounded to whole counts
+ * (16 x 16 squares): at most 1/2 count off, 2e-9 of the full-scale angle.
+ * q is kept unit to first order by folding (1 - |q|^2) / 2 into w, measured
+ * every TRACKER_UNIT_EVERY samples (tracker.h: often enough by a wide margin).
  *
- * Ranges: |phi_i| <= 0.35 rad per axis (tracker_init), so theta <= 0.61,
- * h <= 0.093, sin^2 x <= 0.09; the truncated series are below 1e-9 there. */
+ * Ranges: |phi_i| <= 0.35 rad per axis (tracker_init), so x <= 0.303,
+ * x^2 <= 0.092; each dropped series term is below 2^-33. */
 #include <stddef.h>
 
+#include "quat.h"
 #include "tracker.h"
 
 const tracker_settings_t tracker_default_settings = { 100u, 1000u };
 
-#define PI_Q29 1686629713LL /* pi * 2^29 */
+#define PI_Q29 1686629713LL          /* pi * 2^29 */
+#define PI_Q45 110534964875444ULL     /* pi * 2^45 */
+#define D_SHIFT 27u                   /* d_i (Q29) = (rate k + rem) >> 27 */
+#define D_REM_MASK 0x07FFFFFFu
+#define D_REM_HALF 0x04000000u        /* half an LSB of d: rounding to nearest */
+#define W_REM_HALF 1u                 /* the same for w, Q30 -> Q29 */
 
-/* sin(x)/x = 1 - h/6 + h^2/120 - h^3/5040 + h^4/362880, h = x^2 */
-static const q30_t sinc_q30[4] = { -178956971, 8947849, -213044, 2959 };
-/* sqrt(1-u) = 1 - u/2 - u^2/8 - u^3/16 - 5u^4/128 - 7u^5/256 - 21u^6/1024 */
-static const q30_t sqrt_q30[6] = { 536870912, 134217728, 67108864, 41943040, 29360128, 22020096 };
+/* 1 - cos(x) = x2/2 - x2^2/24 + x2^3/720 - x2^4/40320 (x2 = x^2) */
+const q30_t tracker_versine_q30[4] = { 536870912, 44739243, 1491308, 26631 };
+/* 1 - sin(x)/x = x2/6 - x2^2/120 + x2^3/5040 - x2^4/362880 */
+const q30_t tracker_sinc_deficit_q30[4] = { 178956971, 8947849, 213044, 2959 };
+/* Largest x2 (Q30) for which 1, 2, 3 terms leave an error below 2^-33; for the
+ * sinc the error is weighted by x, since it scales phi. */
+const q30_t tracker_versine_upto_q30[3] = { 56755, 4699093, 49978421 };
+const q30_t tracker_sinc_upto_q30[3] = { 774419, 17801407, 114511595 };
 
-static q30_t sinc_half(q30_t h)
+#ifndef TRACKER_PORT_STEP
+/* x2 (c0 - x2 (c1 - x2 (c2 - ...))) with the terms x2 needs */
+static q30_t series(q30_t x2, const q30_t c[4], const q30_t upto[3])
 {
-    q30_t acc = sinc_q30[3];
-    acc = sinc_q30[2] + q30_mul(h, acc);
-    acc = sinc_q30[1] + q30_mul(h, acc);
-    acc = sinc_q30[0] + q30_mul(h, acc);
-    return Q30_ONE + q30_mul(h, acc);
-}
-
-static q30_t sqrt_one_minus(q30_t u)
-{
-    q30_t acc = sqrt_q30[5];
-    int i;
-    for (i = 4; i >= 0; i--) {
-        acc = sqrt_q30[i] + q30_mul(u, acc);
+    int n = 0;
+    q30_t acc;
+    while (n < 3 && x2 > upto[n]) {
+        n++;
     }
-    return Q30_ONE - q30_mul(u, acc);
-}
-
-/* round((a0 b0 + a1 b1 + a2 b2) / 2^30); the caller keeps the sum < 2 */
-static q30_t dot3(q30_t a0, q30_t b0, q30_t a1, q30_t b1, q30_t a2, q30_t b2)
-{
-    int64_t acc = fixed_mul_32x32(a0, b0) + fixed_mul_32x32(a1, b1) + fixed_mul_32x32(a2, b2);
-    return (q30_t)fixed_shr_round(acc, 30u);
-}
-
-/* round((a0 b0 - a1 b1) / 2^30) */
-static q30_t cross2(q30_t a0, q30_t b0, q30_t a1, q30_t b1)
-{
-    return (q30_t)fixed_shr_round(fixed_mul_32x32(a0, b0) - fixed_mul_32x32(a1, b1), 30u);
+    acc = c[n];
+    while (n-- > 0) {
+        acc = c[n] - q30_mul(x2, acc);
+    }
+    return q30_mul(x2, acc);
 }
 
 static int32_t clamp_rate(int32_t r)
@@ -78,11 +81,11 @@ static int32_t clamp_rate(int32_t r)
     }
     return r;
 }
+#endif
 
 int tracker_init(tracker_t *t, const tracker_settings_t *s)
 {
-    uint64_t num, den, q, rem;
-    unsigned shift = 0u;
+    uint64_t den;
 
     if (t == NULL || s == NULL || s->rate_hz == 0u || s->gyro_fs_dps == 0u) {
         return -1;
@@ -91,31 +94,12 @@ int tracker_init(tracker_t *t, const tracker_settings_t *s)
     if ((uint64_t)s->gyro_fs_dps * (uint64_t)PI_Q29 > 63u * (uint64_t)s->rate_hz * ((uint64_t)1 << 29)) {
         return -1;
     }
-    /* Q30 rad per Q8 count = fs * pi * 2^30 / (180 * rate * 32768 * 256)
-     *                      = (fs * PI_Q29) / (180 * rate * 2^22).
-     * Long division to 31 significant bits: k_q / 2^k_shift, k_q in [2^30, 2^31). */
-    num = (uint64_t)s->gyro_fs_dps * (uint64_t)PI_Q29;
-    den = 180u * (uint64_t)s->rate_hz * ((uint64_t)1 << 22);
-    q = num / den; /* <= 45 after the range check */
-    rem = num % den;
-    while (q < ((uint64_t)1 << 30)) {
-        rem <<= 1;
-        q <<= 1;
-        if (rem >= den) {
-            rem -= den;
-            q |= 1u;
-        }
-        shift++;
-    }
-    if (2u * rem >= den) {
-        q++; /* round the last bit */
-    }
-    if (q == ((uint64_t)1 << 31)) {
-        q >>= 1;
-        shift--;
-    }
-    t->k_q = (int32_t)q;
-    t->k_shift = (uint8_t)shift;
+    /* the half angle of rate_q8 is rate_q8 c / 2^24 rad, c = fs * pi / (180 *
+     * rate) <= 0.35 the full-scale angle; in Q29 rate_q8 k / 2^27 with k = c 2^32,
+     * below 2^31 */
+    den = 180u * (uint64_t)s->rate_hz << 13;
+    t->step_k = (int32_t)(((uint64_t)s->gyro_fs_dps * PI_Q45 + den / 2u) / den);
+    t->step_k2 = (int32_t)fixed_shr_round(fixed_mul_32x32(t->step_k, t->step_k), 32u);
     tracker_reset(t);
     return 0;
 }
@@ -123,179 +107,96 @@ int tracker_init(tracker_t *t, const tracker_settings_t *s)
 void tracker_reset(tracker_t *t)
 {
     int i;
-    for (i = 0; i < 9; i++) {
-        t->e123_q30[i] = (i % 4 == 0) ? Q30_ONE : 0;
+    t->quat_q30[0] = Q30_ONE;
+    for (i = 1; i < 4; i++) {
+        t->quat_q30[i] = 0;
     }
-    for (i = 0; i < 3; i++) {
-        t->carry[i] = 0;
+    t->rem[0] = W_REM_HALF;
+    for (i = 1; i < 4; i++) {
+        t->rem[i] = D_REM_HALF;
     }
+    t->unit_fix_q30 = 0;
+    t->steps = 0;
+    tracker_refresh(t);
 }
 
-/* phi of one axis, Q30 rad, with the remainder carried to the next sample */
-static q30_t rotation_of(tracker_t *t, int axis, int32_t rate_q8)
+void tracker_refresh(tracker_t *t)
 {
-    const int64_t half = (int64_t)1 << (t->k_shift - 1u);
-    int64_t acc = fixed_mul_32x32(clamp_rate(rate_q8), t->k_q) + t->carry[axis] + half;
-    /* acc = phi 2^k_shift + low, 0 <= low < 2^k_shift; carry = low - half */
-    t->carry[axis] = (acc & (2 * half - 1)) - half;
-    return (q30_t)(acc >> t->k_shift);
+    quat_to_e123_q30(t->quat_q30, quat_unit_fix_q30(t->quat_q30), t->e123_q30);
 }
 
 void tracker_update(tracker_t *t, const int32_t rate_q8[3])
 {
-    q30_t *e = t->e123_q30;
-    q30_t px, py, pz, h, s, s2, c, a, b;
-    q30_t ax, ay, az, bx, by, bz, bxx, byy, bzz, bxy, bxz, byz, bt2;
-    q30_t m[9]; /* M = a [phi]x + b [phi]x^2, row-major; R = I + M */
-    q30_t e1[3], e2[3];
-    q30_t n1, n2, d;
+    tracker_step(t, rate_q8);
+    tracker_refresh(t);
+}
+
+#ifndef TRACKER_PORT_STEP
+/* The step's arithmetic before the quaternion product: d = dq - 1 in Q29 from
+ * the rates, with the unit fix on w and every remainder carried in rem. */
+static void delta(const int32_t rate_q8[3], int32_t k, int32_t k2, q30_t unit_fix, uint32_t rem[4], int32_t d[4])
+{
+    int32_t r[3];
+    uint32_t c2 = 0u;
+    q30_t x2, versine, sinc_deficit, w;
+    int32_t ks;
     int i;
 
-    /* rotation vector of this sample */
-    px = rotation_of(t, 0, rate_q8[0]);
-    py = rotation_of(t, 1, rate_q8[1]);
-    pz = rotation_of(t, 2, rate_q8[2]);
-
-    /* the one sine: s = sin(x)/x, then cos(x) from it, a and b */
-    h = (dot3(px, px, py, py, pz, pz) + 2) >> 2;
-    s = sinc_half(h);
-    s2 = q30_mul(s, s);
-    c = sqrt_one_minus(q30_mul(h, s2));
-    a = q30_mul(s, c);
-    b = s2 >> 1;
-
-    /* body-frame Rodrigues increment M */
-    ax = q30_mul(a, px);
-    ay = q30_mul(a, py);
-    az = q30_mul(a, pz);
-    bx = q30_mul(b, px);
-    by = q30_mul(b, py);
-    bz = q30_mul(b, pz);
-    bxx = q30_mul(bx, px);
-    byy = q30_mul(by, py);
-    bzz = q30_mul(bz, pz);
-    bxy = q30_mul(bx, py);
-    bxz = q30_mul(bx, pz);
-    byz = q30_mul(by, pz);
-    bt2 = bxx + byy + bzz; /* b theta^2 */
-    m[0] = bxx - bt2;
-    m[1] = bxy - az;
-    m[2] = bxz + ay;
-    m[3] = bxy + az;
-    m[4] = byy - bt2;
-    m[5] = byz - ax;
-    m[6] = bxz - ay;
-    m[7] = byz + ax;
-    m[8] = bzz - bt2;
-
-    /* rotate e1 and e2: E <- E (I + M); e3 is rebuilt below */
     for (i = 0; i < 3; i++) {
-        e1[i] = e[i] + dot3(e[i], m[0], e[3 + i], m[3], e[6 + i], m[6]);
-        e2[i] = e[3 + i] + dot3(e[i], m[1], e[3 + i], m[4], e[6 + i], m[7]);
+        int32_t c;
+        r[i] = clamp_rate(rate_q8[i]);
+        c = (r[i] + 128) >> 8; /* whole counts, |c| <= 32768 */
+        c = c < 0 ? -c : c;
+        c2 += (uint32_t)c * (uint32_t)c;
     }
+    /* x^2 = |phi / 2|^2 in Q30 = c2 (256 k / 2^56)^2 2^30 = (c2 / 2) k2 / 2^33,
+     * with c2 / 2 < 2^31 and k2 = k^2 / 2^32 */
+    x2 = (q30_t)fixed_shr_round(fixed_mul_32x32((int32_t)(c2 >> 1), k2), 33u);
+    /* 1 - cos x; one term is x2 / 2, exactly q30_mul(x2, 1/2) without the product */
+    versine = x2 <= tracker_versine_upto_q30[0] ? fixed_shr_round32(x2, 1u)
+                                                 : series(x2, tracker_versine_q30, tracker_versine_upto_q30);
+    sinc_deficit = series(x2, tracker_sinc_deficit_q30, tracker_sinc_upto_q30);
 
-    /* re-orthonormalise: unit length and half the cross term from each */
-    n1 = dot3(e1[0], e1[0], e1[1], e1[1], e1[2], e1[2]);
-    n2 = dot3(e2[0], e2[0], e2[1], e2[1], e2[2], e2[2]);
-    d = dot3(e1[0], e2[0], e1[1], e2[1], e1[2], e2[2]);
+    /* d = dq - 1 in Q29: ((sin(x) / x) phi / 2, cos x - 1 with the unit fix),
+     * the sinc folded into the scale, each remainder carried */
+    ks = k - q30_mul(sinc_deficit, k);
     for (i = 0; i < 3; i++) {
-        e[i] = e1[i] + (q30_t)fixed_shr_round(
-                           fixed_mul_32x32(e1[i], Q30_ONE - n1) - fixed_mul_32x32(e2[i], d), 31u);
-        e[3 + i] = e2[i] + (q30_t)fixed_shr_round(
-                               fixed_mul_32x32(e2[i], Q30_ONE - n2) - fixed_mul_32x32(e1[i], d), 31u);
+        const int64_t sum = fixed_mul_32x32(r[i], ks) + (int64_t)rem[1 + i];
+        rem[1 + i] = (uint32_t)sum & D_REM_MASK;
+        d[1 + i] = (int32_t)(sum >> D_SHIFT);
     }
-
-    /* e3 = e1 x e2 */
-    e[6] = cross2(e[1], e[5], e[2], e[4]);
-    e[7] = cross2(e[2], e[3], e[0], e[5]);
-    e[8] = cross2(e[0], e[4], e[1], e[3]);
+    w = unit_fix - versine + (int32_t)rem[0];
+    rem[0] = (uint32_t)w & 1u;
+    d[0] = w >> 1;
 }
+
+/* (ports/avr/fixed.S has the same in assembly) */
+void tracker_step(tracker_t *t, const int32_t rate_q8[3])
+{
+    int32_t d[4];
+    delta(rate_q8, t->step_k, t->step_k2, t->unit_fix_q30, t->rem, d);
+    quat_mac_q29(t->quat_q30, d);
+    /* keep q unit to first order: measure every TRACKER_UNIT_EVERY steps, fold
+     * the correction into the next */
+    t->unit_fix_q30 = 0;
+    if (++t->steps >= TRACKER_UNIT_EVERY) {
+        t->steps = 0;
+        t->unit_fix_q30 = quat_unit_fix_q30(t->quat_q30);
+    }
+}
+#endif
 
 void tracker_get_e123_q14(const tracker_t *t, q14_t out[9])
 {
-    int i;
-    for (i = 0; i < 9; i++) {
-        out[i] = q30_to_q14(t->e123_q30[i]);
-    }
+    quat_to_e123_q14(t->quat_q30, out);
 }
 
-/* floor(sqrt(v)) for v < 2^62 */
-static uint32_t isqrt64(uint64_t v)
-{
-    uint64_t root = 0u;
-    uint64_t bit = (uint64_t)1 << 62;
-    while (bit > v) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (v >= root + bit) {
-            v -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)root;
-}
-
-/* Shepperd's method: take the largest of 4w^2, 4x^2, 4y^2, 4z^2 (>= 1) by its
- * square root, the other three from the off-diagonal sums and differences.
- * Runs in compact mode only; the one division is per call, not per term. */
 void tracker_get_quat_q14(const tracker_t *t, q14_t out[4])
 {
-    const q30_t *e = t->e123_q30;
-    /* R(row i, col j) = e[3j + i] */
-    const int64_t r00 = e[0], r11 = e[4], r22 = e[8];
-    int64_t sq[4]; /* w^2 x^2 y^2 z^2, Q30 */
-    q30_t q[4], diff[4] = { 0, 0, 0, 0 }, inv_2c, c;
-    int m = 0, i;
-
-    sq[0] = ((int64_t)Q30_ONE + r00 + r11 + r22) >> 2;
-    sq[1] = ((int64_t)Q30_ONE + r00 - r11 - r22) >> 2;
-    sq[2] = ((int64_t)Q30_ONE - r00 + r11 - r22) >> 2;
-    sq[3] = ((int64_t)Q30_ONE - r00 - r11 + r22) >> 2;
-    for (i = 1; i < 4; i++) {
-        if (sq[i] > sq[m]) {
-            m = i;
-        }
-    }
-    c = (q30_t)isqrt64((uint64_t)sq[m] << 30); /* in [0.5, 1] */
-
-    /* halved 4*(pair products), pair = (m, i); Q30 */
-    switch (m) {
-    case 0: /* w */
-        diff[1] = (e[5] >> 1) - (e[7] >> 1); /* 4wx = R21 - R12 */
-        diff[2] = (e[6] >> 1) - (e[2] >> 1); /* 4wy = R02 - R20 */
-        diff[3] = (e[1] >> 1) - (e[3] >> 1); /* 4wz = R10 - R01 */
-        break;
-    case 1: /* x */
-        diff[0] = (e[5] >> 1) - (e[7] >> 1); /* 4wx */
-        diff[2] = (e[1] >> 1) + (e[3] >> 1); /* 4xy = R10 + R01 */
-        diff[3] = (e[6] >> 1) + (e[2] >> 1); /* 4xz = R02 + R20 */
-        break;
-    case 2: /* y */
-        diff[0] = (e[6] >> 1) - (e[2] >> 1); /* 4wy */
-        diff[1] = (e[1] >> 1) + (e[3] >> 1); /* 4xy */
-        diff[3] = (e[5] >> 1) + (e[7] >> 1); /* 4yz = R21 + R12 */
-        break;
-    default: /* z */
-        diff[0] = (e[1] >> 1) - (e[3] >> 1); /* 4wz */
-        diff[1] = (e[6] >> 1) + (e[2] >> 1); /* 4xz */
-        diff[2] = (e[5] >> 1) + (e[7] >> 1); /* 4yz */
-        break;
-    }
-    /* other = 4 (c other) / (4 c) = diff / (2 c) */
-    inv_2c = (q30_t)((((uint64_t)1 << 59) + ((uint64_t)c >> 1)) / (uint64_t)c);
+    /* q and -q are the same rotation: send the one with w >= 0 */
+    const int flip = t->quat_q30[0] < 0;
+    int i;
     for (i = 0; i < 4; i++) {
-        q[i] = (i == m) ? c : q30_mul(diff[i], inv_2c);
-    }
-    if (q[0] < 0) {
-        for (i = 0; i < 4; i++) {
-            q[i] = -q[i];
-        }
-    }
-    for (i = 0; i < 4; i++) {
-        out[i] = q30_to_q14(q[i]);
+        out[i] = q30_to_q14(flip ? -t->quat_q30[i] : t->quat_q30[i]);
     }
 }

@@ -15,8 +15,13 @@ export const WASM_BINDGEN_VERSION = '0.2.130';
 /** Debian packages the page's build needs: clang for wasm32, to build the demo device's virtual sensor. */
 export const START_APT_PACKAGES = ['clang', 'lld', 'wasi-libc', 'libclang-rt-14-dev-wasm32'];
 
-/** Debian packages the test suites need: the browser (and Japanese fonts for its screenshots), the AVR toolchain and its simulator. */
-export const TEST_APT_PACKAGES = ['chromium', 'fonts-ipafont-gothic', 'gcc-avr', 'avr-libc', 'simavr', 'libsimavr-dev', 'libsimavrparts1'];
+/** Debian packages the test suites need: the browser (and Japanese fonts for its screenshots), the AVR toolchain and
+ * its simulator, and the Cortex-M0 toolchain with QEMU. */
+export const TEST_APT_PACKAGES = [
+  'chromium', 'fonts-ipafont-gothic',
+  'gcc-avr', 'avr-libc', 'simavr', 'libsimavr-dev', 'libsimavrparts1',
+  'gcc-arm-none-eabi', 'libnewlib-arm-none-eabi', 'qemu-system-arm',
+];
 
 export function log(message) {
   process.stderr.write(`[setup] ${message}\n`);

@@ -1,0 +1,354 @@
+/* pitatto-avr-bench: the AVR firmware on the BROAD trials, in simavr.
+ *
+ *   pitatto-avr-bench [BROAD_DIR] [--seconds N] [--jobs N] [--elf FILE] [--m0 FILE]
+ *
+ * Each trial (a *.csv.gz of BROAD_DIR, default /work/shared/data/broad) is
+ * resampled to 100 Hz and fed through the MPU-6050 model to the firmware.
+ * Printed per trial and overall:
+ *   - cycles per tracker update on the ATmega328P (tracker_step and the
+ *     frame's E123; min / median / max) and per device_sample, CPU load, UART use;
+ *   - accuracy against f64: registration every 1 s; for each, the rotation
+ *     from the registration to 60 s later by the firmware's E123 (from its
+ *     Q14 frames) against the same by an f64 Rodrigues integration of the
+ *     same quantised counts minus the same bias (target <= 0.1 deg);
+ *   - accuracy against the optical reference: the same 60 s rotations by
+ *     BROAD's motion capture (where its markers were seen), in deg per
+ *     minute (the paper: about 5);
+ * then flash and RAM, and the Cortex-M0 build's instructions per update
+ * (QEMU) when its ELF and the test program are there. */
+#define _XOPEN_SOURCE 700
+#include <dirent.h>
+#include <libgen.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "session.h"
+
+#define PROG "pitatto-avr-bench"
+#define MAX_TRIALS 64
+#define WINDOW 6000 /* 60 s at 100 Hz */
+#define STEP 100    /* a registration every 1 s */
+#define DEG (180.0 / 3.14159265358979323846)
+
+typedef struct {
+    char name[128];
+    int ok;
+    double seconds;
+    unsigned samples, mismatches, saturated;
+    unsigned tr_min, tr_med, tr_max, ds_med, ds_max;
+    double cpu, uart;
+    unsigned windows, opt_windows;
+    double f64_max, f64_med, opt_med, opt_max;
+    unsigned flash, ram_static, ram_peak;
+} result_t;
+
+static int cmp_d(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* column-major rotation of a unit quaternion w x y z (sensor -> world) */
+static void quat_matrix(const double q[4], double r[9])
+{
+    const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+    r[0] = 1 - 2 * (y * y + z * z), r[3] = 2 * (x * y - w * z), r[6] = 2 * (x * z + w * y);
+    r[1] = 2 * (x * y + w * z), r[4] = 1 - 2 * (x * x + z * z), r[7] = 2 * (y * z - w * x);
+    r[2] = 2 * (x * z - w * y), r[5] = 2 * (y * z + w * x), r[8] = 1 - 2 * (x * x + y * y);
+}
+
+static void relative(const double a[9], const double b[9], double out[9])
+{
+    int r, c, k;
+    for (c = 0; c < 3; c++) {
+        for (r = 0; r < 3; r++) {
+            double s = 0.0;
+            for (k = 0; k < 3; k++) {
+                s += a[3 * r + k] * b[3 * c + k];
+            }
+            out[3 * c + r] = s;
+        }
+    }
+}
+
+static void run_trial(const char *elf, const char *path, double seconds, result_t *res)
+{
+    session_opts_t o;
+    session_t s;
+    rig_timing_t tr;
+    size_t i, n, nw = 0, no = 0;
+    double *err, *opt;
+    uint32_t mn, md, mx;
+
+    memset(&o, 0, sizeof o);
+    memset(res, 0, sizeof *res);
+    snprintf(res->name, sizeof res->name, "%s", basename((char *)(path + 0)));
+    o.elf = elf;
+    o.input = path;
+    o.rate_hz = 100.0;
+    o.seconds = seconds;
+    o.keep_series = 1;
+    if (session_run(&o, &s) != 0) {
+        fprintf(stderr, PROG ": %s: %s\n", path, s.err);
+        session_free(&s);
+        return;
+    }
+    res->ok = 1;
+    res->seconds = s.seconds;
+    res->samples = (unsigned)s.stream.frames[FRAME_TYPE_SAMPLE];
+    res->mismatches = (unsigned)s.stream.mismatches;
+    res->saturated = (unsigned)s.stream.saturated;
+    session_tracker_cycles(&s, &tr);
+    rig_timing_stats(&tr, &mn, &md, &mx);
+    free(tr.v);
+    res->tr_min = mn, res->tr_med = md, res->tr_max = mx;
+    rig_timing_stats(&s.board.fn[RIG_DEVICE_SAMPLE].t, &mn, &md, &mx);
+    res->ds_med = md, res->ds_max = mx;
+    res->cpu = s.cycles ? 100.0 * (double)(s.cycles - s.sleep_cycles) / (double)s.cycles : 0.0;
+    res->uart = s.seconds > 0 && s.baud ? 100.0 * (double)s.board.uart_bytes * 10.0 / s.baud / s.seconds : 0.0;
+    res->flash = rig_flash_bytes(&s.board);
+    res->ram_static = rig_static_ram_bytes(&s.board);
+    res->ram_peak = rig_peak_ram_bytes(&s.board);
+
+    /* the k-th sample frame is the k-th sensor read (no frame is lost at 115200 baud) */
+    n = s.stream.n < s.n_quat ? s.stream.n : s.n_quat;
+    err = malloc((n / STEP + 1) * sizeof *err);
+    opt = malloc((n / STEP + 1) * sizeof *opt);
+    for (i = 0; err && opt && i + WINDOW < n; i += STEP) {
+        double d[9], f[9], qa[9], qb[9], o_rel[9];
+        const double *q0 = s.quat_ref + 4 * i, *q1 = s.quat_ref + 4 * (i + WINDOW);
+        replica_relative(s.stream.e_dev, i, i + WINDOW, d);
+        replica_relative(s.stream.e_ref, i, i + WINDOW, f);
+        err[nw++] = replica_angle(d, f) * DEG;
+        if (q0[0] == q0[0] && q1[0] == q1[0]) {
+            quat_matrix(q0, qa);
+            quat_matrix(q1, qb);
+            relative(qa, qb, o_rel);
+            opt[no++] = replica_angle(d, o_rel) * DEG; /* over 60 s: deg per minute */
+        }
+    }
+    res->windows = (unsigned)nw;
+    res->opt_windows = (unsigned)no;
+    if (nw > 0) {
+        qsort(err, nw, sizeof *err, cmp_d);
+        res->f64_med = err[nw / 2];
+        res->f64_max = err[nw - 1];
+    }
+    if (no > 0) {
+        qsort(opt, no, sizeof *opt, cmp_d);
+        res->opt_med = opt[no / 2];
+        res->opt_max = opt[no - 1];
+    }
+    free(err);
+    free(opt);
+    session_free(&s);
+}
+
+/* results cross the pipe as the raw struct */
+static int worker(const char *elf, char **paths, int n, int first, int step, double seconds, int fd)
+{
+    int i;
+    for (i = first; i < n; i += step) {
+        result_t r;
+        run_trial(elf, paths[i], seconds, &r);
+        if (write(fd, &i, sizeof i) != (ssize_t)sizeof i || write(fd, &r, sizeof r) != (ssize_t)sizeof r) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static void exe_dir(char *out, size_t cap)
+{
+    char self[1024];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        snprintf(out, cap, ".");
+        return;
+    }
+    self[n] = '\0';
+    snprintf(out, cap, "%s", dirname(self));
+}
+
+static void m0_line(const char *dir, const char *m0_elf)
+{
+    char cmd[2600], line[512];
+    FILE *p;
+    snprintf(cmd, sizeof cmd, "'%s/test_m0' '%s' 2>/dev/null", dir, m0_elf);
+    if (access(m0_elf, R_OK) != 0) {
+        printf("Cortex-M0: no %s (make -C firmware m0 test-m0)\n", m0_elf);
+        return;
+    }
+    p = popen(cmd, "r");
+    while (p && fgets(line, sizeof line, p)) {
+        if (strncmp(line, "measured: M0 ", 13) == 0) {
+            printf("Cortex-M0 (QEMU microbit, instructions): %s", line + 13);
+        }
+    }
+    if (p) {
+        pclose(p);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir_in = "/work/shared/data/broad";
+    char dir_exe[1024], elf[1100], m0_elf[1100];
+    char *paths[MAX_TRIALS];
+    result_t res[MAX_TRIALS];
+    int n = 0, jobs = 2, i, j;
+    double seconds = 0.0;
+    DIR *d;
+    struct dirent *e;
+
+    exe_dir(dir_exe, sizeof dir_exe);
+    snprintf(elf, sizeof elf, "%s/avr/pitatto.elf", dir_exe);
+    snprintf(m0_elf, sizeof m0_elf, "%s/m0/pitatto-m0.elf", dir_exe);
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
+            seconds = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--jobs") == 0 && i + 1 < argc) {
+            jobs = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--elf") == 0 && i + 1 < argc) {
+            snprintf(elf, sizeof elf, "%s", argv[++i]);
+        } else if (strcmp(argv[i], "--m0") == 0 && i + 1 < argc) {
+            snprintf(m0_elf, sizeof m0_elf, "%s", argv[++i]);
+        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            printf("usage: " PROG " [BROAD_DIR] [--seconds N] [--jobs N] [--elf FILE] [--m0 FILE]\n");
+            return 0;
+        } else if (argv[i][0] != '-') {
+            dir_in = argv[i];
+        } else {
+            fprintf(stderr, PROG ": unknown option '%s' (try --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (jobs < 1 || jobs > 2) {
+        jobs = jobs < 1 ? 1 : 2; /* two cores, shared */
+    }
+    d = opendir(dir_in);
+    if (d == NULL) {
+        fprintf(stderr, PROG ": cannot read the BROAD folder '%s'\n", dir_in);
+        return 2;
+    }
+    while ((e = readdir(d)) != NULL && n < MAX_TRIALS) {
+        const size_t len = strlen(e->d_name);
+        if (len > 7 && strcmp(e->d_name + len - 7, ".csv.gz") == 0) {
+            paths[n] = malloc(strlen(dir_in) + len + 2);
+            sprintf(paths[n], "%s/%s", dir_in, e->d_name);
+            n++;
+        }
+    }
+    closedir(d);
+    if (n == 0) {
+        fprintf(stderr, PROG ": no *.csv.gz trial in '%s'\n", dir_in);
+        return 2;
+    }
+    qsort(paths, (size_t)n, sizeof *paths, by_name);
+    fprintf(stderr, PROG ": %d trials, %d at a time, firmware %s\n", n, jobs, elf);
+
+    {
+        int fds[2], k;
+        pid_t pids[2];
+        if (pipe(fds) != 0) {
+            return 1;
+        }
+        for (k = 0; k < jobs; k++) {
+            pids[k] = fork();
+            if (pids[k] == 0) {
+                close(fds[0]);
+                _exit(worker(elf, paths, n, k, jobs, seconds, fds[1]));
+            }
+        }
+        close(fds[1]);
+        for (i = 0; i < n; i++) {
+            int idx;
+            result_t r;
+            if (read(fds[0], &idx, sizeof idx) != (ssize_t)sizeof idx || read(fds[0], &r, sizeof r) != (ssize_t)sizeof r ||
+                idx < 0 || idx >= n) {
+                break;
+            }
+            res[idx] = r;
+            fprintf(stderr, "  %-44s done\n", r.name);
+        }
+        for (k = 0; k < jobs; k++) {
+            waitpid(pids[k], NULL, 0);
+        }
+    }
+
+    printf("\nPitatto AVR firmware (ATmega328P at 8 MHz, simavr) on BROAD, resampled to 100 Hz\n\n");
+    printf("| trial | s | tracker cycles min/median/max | device_sample median/max | CPU %% | UART %% | f64 60 s median/max deg | optical deg/min median/max | replica |\n");
+    printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    {
+        double all_f64_max = 0.0, cpu_max = 0.0;
+        unsigned worst_med = 0, worst_max = 0, mism = 0, trials_ok = 0;
+        double *meds = malloc((size_t)n * sizeof *meds), *opts = malloc((size_t)n * sizeof *opts);
+        int nm = 0, no = 0;
+        for (i = 0; i < n; i++) {
+            const result_t *r = &res[i];
+            if (!r->ok) {
+                printf("| %s | failed | | | | | | | |\n", r->name);
+                continue;
+            }
+            trials_ok++;
+            printf("| %s | %.0f | %u / %u / %u | %u / %u | %.1f | %.1f | %.4f / %.4f | %.2f / %.2f | %u |\n", r->name,
+                   r->seconds, r->tr_min, r->tr_med, r->tr_max, r->ds_med, r->ds_max, r->cpu, r->uart, r->f64_med,
+                   r->f64_max, r->opt_med, r->opt_max, r->mismatches);
+            if (r->windows > 0 && r->f64_max > all_f64_max) {
+                all_f64_max = r->f64_max;
+            }
+            cpu_max = r->cpu > cpu_max ? r->cpu : cpu_max;
+            worst_med = r->tr_med > worst_med ? r->tr_med : worst_med;
+            worst_max = r->tr_max > worst_max ? r->tr_max : worst_max;
+            mism += r->mismatches;
+            if (meds) {
+                meds[nm++] = r->tr_med;
+            }
+            if (opts && r->opt_windows > 0) {
+                opts[no++] = r->opt_med;
+            }
+        }
+        if (nm > 0) {
+            qsort(meds, (size_t)nm, sizeof *meds, cmp_d);
+        }
+        if (no > 0) {
+            qsort(opts, (size_t)no, sizeof *opts, cmp_d);
+        }
+        printf("\n| figure | measured | target |\n| --- | --- | --- |\n");
+        printf("| tracker update, median over trials (median of trial medians; worst trial median) | %.0f (%u) cycles | <= 4000 |\n",
+               nm ? meds[nm / 2] : 0.0, worst_med);
+        printf("| tracker update, worst sample | %u cycles | |\n", worst_max);
+        printf("| CPU load, whole 100 Hz loop (I2C read, core, framing, UART), worst trial | %.1f %% | <= 20 %% |\n", cpu_max);
+        for (j = 0; j < n && !res[j].ok; j++) {
+        }
+        if (j < n) {
+            printf("| flash | %u bytes | <= 16384 |\n", res[j].flash);
+            printf("| RAM: static / with the deepest stack | %u / %u bytes | <= 1024 |\n", res[j].ram_static,
+                   res[j].ram_peak);
+        }
+        printf("| E123 vs f64 of the same counts, 60 s after registration, worst window | %.4f deg | <= 0.1 |\n",
+               all_f64_max);
+        printf("| E123 vs optical, 60 s after registration, median of trial medians | %.2f deg/min | paper ~5 |\n",
+               no ? opts[no / 2] : 0.0);
+        printf("| sample frames differing from the portable core's | %u | 0 |\n", mism);
+        printf("| trials run | %u of %d | |\n\n", trials_ok, n);
+        free(meds);
+        free(opts);
+    }
+    m0_line(dir_exe, m0_elf);
+    printf("\nBROAD: D. Laidig, M. Caruso, A. Cereatti, T. Seel, Data 2021, 6(7), 72 (CC BY 4.0).\n");
+    for (i = 0; i < n; i++) {
+        free(paths[i]);
+    }
+    return 0;
+}

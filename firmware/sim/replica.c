@@ -1,0 +1,273 @@
+/* Frame split, replica comparison and f64 reference (see replica.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "replica.h"
+
+static uint16_t u16(const uint8_t *p)
+{
+    return (uint16_t)(p[0] | (p[1] << 8));
+}
+
+static uint32_t u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+/* column-major 3x3 */
+static void mat_mul(const double a[9], const double b[9], double out[9])
+{
+    int r, c, k;
+    for (c = 0; c < 3; c++) {
+        for (r = 0; r < 3; r++) {
+            double s = 0.0;
+            for (k = 0; k < 3; k++) {
+                s += a[3 * k + r] * b[3 * c + k];
+            }
+            out[3 * c + r] = s;
+        }
+    }
+}
+
+static void identity(double m[9])
+{
+    int i;
+    for (i = 0; i < 9; i++) {
+        m[i] = (i % 4 == 0) ? 1.0 : 0.0;
+    }
+}
+
+/* exact rotation of rotation vector phi */
+static void rodrigues(const double phi[3], double r[9])
+{
+    const double th2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
+    double a = 1.0, b = 0.5, k[9], k2[9];
+    int i;
+    if (th2 > 0.0) {
+        const double th = sqrt(th2), sh = sin(th / 2.0);
+        a = sin(th) / th;
+        b = 2.0 * sh * sh / th2;
+    }
+    k[0] = 0.0, k[1] = phi[2], k[2] = -phi[1];
+    k[3] = -phi[2], k[4] = 0.0, k[5] = phi[0];
+    k[6] = phi[1], k[7] = -phi[0], k[8] = 0.0;
+    mat_mul(k, k, k2);
+    for (i = 0; i < 9; i++) {
+        r[i] = ((i % 4 == 0) ? 1.0 : 0.0) + a * k[i] + b * k2[i];
+    }
+}
+
+double replica_angle(const double a[9], const double b[9])
+{
+    double at[9], m[9], s[3];
+    int r, c;
+    for (c = 0; c < 3; c++) {
+        for (r = 0; r < 3; r++) {
+            at[3 * c + r] = a[3 * r + c];
+        }
+    }
+    mat_mul(at, b, m);
+    s[0] = (m[5] - m[7]) / 2.0;
+    s[1] = (m[6] - m[2]) / 2.0;
+    s[2] = (m[1] - m[3]) / 2.0;
+    return atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), (m[0] + m[4] + m[8] - 1.0) / 2.0);
+}
+
+void replica_relative(const double *series, size_t i, size_t j, double out[9])
+{
+    const double *a = series + 9 * i, *b = series + 9 * j;
+    double at[9];
+    int r, c;
+    for (c = 0; c < 3; c++) {
+        for (r = 0; r < 3; r++) {
+            at[3 * c + r] = a[3 * r + c];
+        }
+    }
+    mat_mul(at, b, out);
+}
+
+void replica_init(replica_t *r, int keep_series)
+{
+    memset(r, 0, sizeof *r);
+    r->keep_series = keep_series;
+}
+
+void replica_free(replica_t *r)
+{
+    free(r->e_dev);
+    free(r->e_ref);
+    r->e_dev = r->e_ref = NULL;
+}
+
+static void keep(replica_t *r, const double dev[9])
+{
+    if (!r->keep_series) {
+        return;
+    }
+    if (r->n == r->cap) {
+        r->cap = r->cap ? 2 * r->cap : 4096;
+        r->e_dev = realloc(r->e_dev, 9 * r->cap * sizeof(double));
+        r->e_ref = realloc(r->e_ref, 9 * r->cap * sizeof(double));
+        if (r->e_dev == NULL || r->e_ref == NULL) {
+            abort();
+        }
+    }
+    memcpy(r->e_dev + 9 * r->n, dev, 9 * sizeof(double));
+    memcpy(r->e_ref + 9 * r->n, r->ref, 9 * sizeof(double));
+    r->n++;
+}
+
+/* an info frame with seq 0 starts a device: (re)build the replica from it */
+static void on_info(replica_t *r, uint16_t seq, const uint8_t *p, size_t n)
+{
+    device_settings_t s = device_default_settings;
+    if (seq != 0u || n < FRAME_INFO_FIXED_PAYLOAD) {
+        return;
+    }
+    s.tracker.rate_hz = u16(p + 4);
+    s.tracker.gyro_fs_dps = u16(p + 6);
+    s.accel_fs_g = p[8];
+    r->active = device_init(&r->dev, &s) == 0;
+    r->synced = 1;
+    r->next_seq = 0;
+    r->fs_rad_s = s.tracker.gyro_fs_dps * 3.14159265358979323846 / 180.0;
+    r->k_rad = r->fs_rad_s / 32768.0 / 256.0 / (s.tracker.rate_hz ? s.tracker.rate_hz : 1u);
+    identity(r->ref);
+    r->n = 0;
+}
+
+static void on_sample(replica_t *r, const uint8_t *wire, size_t wire_len, uint16_t seq, uint32_t time_us,
+                      const uint8_t *p)
+{
+    uint8_t out[FRAME_MAX_WIRE];
+    int16_t g[3], a[3];
+    double dev[9];
+    const uint8_t status = p[30];
+    size_t n;
+    int i;
+
+    if (status & FRAME_STATUS_SENSOR_FAULT) {
+        r->fault_samples++;
+    }
+    if (status & (FRAME_STATUS_GYRO_SATURATED | FRAME_STATUS_ACCEL_SATURATED)) {
+        r->saturated++;
+    }
+    if (!r->active) {
+        return;
+    }
+    if (seq != r->next_seq) {
+        r->gaps++;
+        r->synced = 0; /* a lost sample: the replica cannot know its counts */
+    }
+    r->next_seq = (uint16_t)(seq + 1u);
+    if (!r->synced) {
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        g[i] = (int16_t)u16(p + 18 + 2 * i);
+        a[i] = (int16_t)u16(p + 24 + 2 * i);
+    }
+    if (status & FRAME_STATUS_SENSOR_FAULT) {
+        n = device_sample_fault(&r->dev, time_us, out);
+    } else {
+        int32_t bias[3];
+        double phi[3], rot[9], next[9];
+        n = device_sample(&r->dev, g, a, time_us, out);
+        device_get_bias_q8(&r->dev, bias);
+        for (i = 0; i < 3; i++) {
+            /* the tracker's input, clamped as it clamps it (a saturated count
+             * minus the bias may pass the full scale) */
+            double rate_q8 = (double)g[i] * 256.0 - bias[i];
+            rate_q8 = rate_q8 > TRACKER_RATE_Q8_MAX ? TRACKER_RATE_Q8_MAX : rate_q8;
+            rate_q8 = rate_q8 < -TRACKER_RATE_Q8_MAX ? -TRACKER_RATE_Q8_MAX : rate_q8;
+            phi[i] = rate_q8 * r->k_rad;
+        }
+        rodrigues(phi, rot);
+        mat_mul(r->ref, rot, next);
+        memcpy(r->ref, next, sizeof next);
+    }
+    r->compared++;
+    if (n != wire_len || memcmp(out, wire, n) != 0) {
+        r->mismatches++;
+    }
+    for (i = 0; i < 9; i++) {
+        dev[i] = (int16_t)u16(p + 2 * i) / 16384.0;
+    }
+    keep(r, dev);
+}
+
+static void on_segment(replica_t *r)
+{
+    uint8_t f[FRAME_MAX_DECODED], wire[FRAME_MAX_WIRE];
+    cobs_result_t c;
+    size_t plen;
+    uint8_t type;
+
+    if (r->seg_len == 0 && !r->seg_long) {
+        return; /* empty segment: nothing */
+    }
+    if (r->seg_long) {
+        r->bad++;
+        return;
+    }
+    c = cobs_decode(f, sizeof f, r->seg, r->seg_len);
+    if (c.status != COBS_OK || c.out_len < FRAME_HEADER_LEN + FRAME_CRC_LEN ||
+        crc16_ccitt(f, c.out_len - 2u) != u16(f + c.out_len - 2u) || f[0] != FRAME_VERSION) {
+        r->bad++;
+        return;
+    }
+    type = f[1];
+    plen = c.out_len - FRAME_HEADER_LEN - FRAME_CRC_LEN;
+    memcpy(wire, r->seg, r->seg_len);
+    wire[r->seg_len] = 0u;
+    switch (type) {
+    case FRAME_TYPE_INFO:
+        r->frames[1]++;
+        on_info(r, u16(f + 2), f + 8, plen);
+        break;
+    case FRAME_TYPE_SAMPLE:
+        if (plen != FRAME_SAMPLE_PAYLOAD) {
+            r->bad++;
+            return;
+        }
+        r->frames[2]++;
+        on_sample(r, wire, r->seg_len + 1u, u16(f + 2), u32(f + 4), f + 8);
+        break;
+    case FRAME_TYPE_COMPACT:
+        r->frames[3]++;
+        break;
+    case FRAME_TYPE_EVENT:
+        if (plen != FRAME_EVENT_PAYLOAD) {
+            r->bad++;
+            return;
+        }
+        r->frames[4]++;
+        if (f[8] >= 1u && f[8] <= 5u) {
+            r->events[f[8]]++;
+            r->last_event_value[f[8]] = (int32_t)u32(f + 9);
+            if (f[8] == FRAME_EVENT_BOOT) {
+                r->boots++;
+            }
+        }
+        break;
+    default:
+        r->bad++;
+        break;
+    }
+}
+
+void replica_byte(replica_t *r, uint8_t b)
+{
+    if (b == 0u) {
+        on_segment(r);
+        r->seg_len = 0;
+        r->seg_long = 0;
+        return;
+    }
+    if (r->seg_len < sizeof r->seg) {
+        r->seg[r->seg_len++] = b;
+    } else {
+        r->seg_long = 1;
+    }
+}
