@@ -5,6 +5,7 @@
 #   make test-core   only the core's tests (firmware/tests)
 #   make sim         build build/pitatto-sim from core/*.c + ports/host/*.c
 #   make avr         build build/avr/pitatto.elf and .hex (ATmega328P, 8 MHz) and print its size
+#                    (F_CPU=16000000: for a 16 MHz Nano or Uno, in build/avr-16000000)
 #   make flash PORT=/dev/ttyUSB0   write the hex with avrdude (see README.md)
 #   make sim-avr     build build/pitatto-avr-sim (the firmware in simavr) and the ELF it runs
 #   make bench-avr   cycles, sizes and accuracy on the BROAD trials (BROAD=dir)
@@ -103,12 +104,18 @@ AVRDUDE ?= avrdude
 PORT ?= /dev/ttyUSB0
 AVRDUDE_PROGRAMMER ?= arduino
 AVRDUDE_BAUD ?= 57600
-AVR_BUILD := $(BUILD)/avr
+# the CPU clock: 8 MHz (Pro Mini 3.3 V, and what the simulator runs), or
+# F_CPU=16000000 for a 16 MHz board (Nano, Uno), built in build/avr-16000000
+F_CPU ?= 8000000
+AVR_BUILD := $(BUILD)/avr$(if $(filter-out 8000000,$(F_CPU)),-$(F_CPU))
 # the core's fixed-point hooks that ports/avr/fixed.S supplies (config.h)
 AVR_HOOKS := -DFIXED_PORT_MUL_Q30 -DQUAT_PORT_MAC_Q29 -DQUAT_PORT_UNIT_FIX_Q30 -DQUAT_PORT_TO_E123_Q14 \
              -DTRACKER_PORT_STEP
-AVR_FLAGS := -mmcu=atmega328p -DF_CPU=8000000UL
-AVR_CFLAGS := $(AVR_FLAGS) -std=c99 -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(AVR_HOOKS)
+AVR_FLAGS := -mmcu=atmega328p -DF_CPU=$(F_CPU)UL
+# board options for the C (board.h), e.g. AVR_DEFS='-DBOARD_BAUD=9600UL -DBOARD_COMPACT=1';
+# build those in a build directory of their own: make avr BUILD=build/hm10 AVR_DEFS=...
+AVR_DEFS ?=
+AVR_CFLAGS := $(AVR_FLAGS) -std=c99 -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(AVR_HOOKS) $(AVR_DEFS)
 AVR_LDFLAGS := $(AVR_FLAGS) -Wl,--gc-sections
 AVR_PORT_SRC := $(filter-out ports/avr/test_%.c,$(wildcard ports/avr/*.c))
 AVR_CORE_OBJ := $(CORE_SRC:%.c=$(AVR_BUILD)/%.o)
@@ -118,6 +125,8 @@ AVR_ELF := $(AVR_BUILD)/pitatto.elf
 AVR_HEX := $(AVR_BUILD)/pitatto.hex
 # the same firmware at 9600 baud (an HM-10 at its default): the backpressure test
 AVR_ELF_9600 := $(AVR_BUILD)/pitatto-9600.elf
+# and with compact frames (BOARD_COMPACT, for BLE modules): the compact test
+AVR_ELF_COMPACT := $(AVR_BUILD)/pitatto-compact.elf
 # the kernel test: fixed.S against the portable C on random and edge operands
 AVR_FIXED_TEST := $(AVR_BUILD)/test_fixed.elf
 
@@ -158,6 +167,13 @@ $(AVR_ELF): $(AVR_OBJ)
 	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
 
 $(AVR_ELF_9600): $(filter-out $(AVR_BUILD)/ports/avr/uart.o,$(AVR_OBJ)) $(AVR_BUILD)/uart-9600.o
+	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
+
+$(AVR_BUILD)/main-compact.o: ports/avr/main.c
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_CFLAGS) -DBOARD_COMPACT=1 $(DEPFLAGS) -c $< -o $@
+
+$(AVR_ELF_COMPACT): $(filter-out $(AVR_BUILD)/ports/avr/main.o,$(AVR_OBJ)) $(AVR_BUILD)/main-compact.o
 	$(AVR_CC) $(AVR_LDFLAGS) $^ -o $@
 
 $(AVR_FIXED_TEST): $(AVR_BUILD)/ports/avr/test_fixed.o $(AVR_BUILD)/ref_quat.o $(AVR_BUILD)/ref_tracker.o $(AVR_FIXED_OBJ)
@@ -204,16 +220,16 @@ bench-avr: $(SIM_AVR_BENCH) $(AVR_ELF) $(M0_ELF) $(BUILD)/test_m0
 
 # the AVR tests and what they run
 ARGS_test_avr_fixed := $(AVR_FIXED_TEST)
-ARGS_test_avr_sim := $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) ../tests/vectors
+ARGS_test_avr_sim := $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) $(AVR_ELF_COMPACT) ../tests/vectors
 AVR_TEST_RUN := $(BUILD)/test_avr_fixed $(BUILD)/test_avr_sim
-avr-test-programs: $(AVR_TEST_RUN) $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) $(AVR_FIXED_TEST) $(AVR_HEX)
+avr-test-programs: $(AVR_TEST_RUN) $(SIM_AVR) $(AVR_ELF) $(AVR_ELF_9600) $(AVR_ELF_COMPACT) $(AVR_FIXED_TEST) $(AVR_HEX)
 
 test-avr: avr-test-programs
 	$(call run_tests,$(AVR_TEST_RUN))
 
 .PHONY: avr-test-programs m0-test-programs
 
-DEPS += $(AVR_OBJ:.o=.d) $(AVR_BUILD)/uart-9600.d $(AVR_BUILD)/ref_quat.d $(AVR_BUILD)/ref_tracker.d $(AVR_BUILD)/ports/avr/test_fixed.d \
+DEPS += $(AVR_OBJ:.o=.d) $(AVR_BUILD)/uart-9600.d $(AVR_BUILD)/main-compact.d $(AVR_BUILD)/ref_quat.d $(AVR_BUILD)/ref_tracker.d $(AVR_BUILD)/ports/avr/test_fixed.d \
         $(BUILD)/sim/main.d $(BUILD)/sim/bench.d $(BUILD)/sim/test_avr_sim.d $(BUILD)/sim/test_avr_fixed.d \
         $(SIM_MODULE_OBJ:.o=.d)
 

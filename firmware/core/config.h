@@ -19,9 +19,9 @@
 /* q30_t q30_mul(q30_t a, q30_t b): the rounded Q30 product. */
 /* #define FIXED_PORT_MUL_Q30 */
 
-/* quat_mac_q26(), quat_unit_fix_q30(), quat_products_q30(),
+/* quat_mac_q29(), quat_unit_fix_q30(), quat_products_q30(),
  * quat_to_e123_q14() (quat.h). */
-/* #define QUAT_PORT_MAC_Q26 */
+/* #define QUAT_PORT_MAC_Q29 */
 /* #define QUAT_PORT_UNIT_FIX_Q30 */
 /* #define QUAT_PORT_PRODUCTS_Q30 */
 /* #define QUAT_PORT_TO_E123_Q14 */

@@ -287,8 +287,8 @@ int main(int argc, char **argv)
     }
 
     printf("\nPitatto AVR firmware (ATmega328P at 8 MHz, simavr) on BROAD, resampled to 100 Hz\n\n");
-    printf("| trial | s | tracker cycles min/median/max | device_sample median/max | CPU %% | UART %% | f64 60 s median/max deg | optical deg/min median/max | replica |\n");
-    printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    printf("| trial | s | tracker cycles min/median/max | device_sample median/max | CPU %% | UART %% | f64 60 s median/max deg | optical deg/min median/max | saturated | replica |\n");
+    printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     {
         double all_f64_max = 0.0, cpu_max = 0.0;
         unsigned worst_med = 0, worst_max = 0, mism = 0, trials_ok = 0;
@@ -297,13 +297,13 @@ int main(int argc, char **argv)
         for (i = 0; i < n; i++) {
             const result_t *r = &res[i];
             if (!r->ok) {
-                printf("| %s | failed | | | | | | | |\n", r->name);
+                printf("| %s | failed | | | | | | | | |\n", r->name);
                 continue;
             }
             trials_ok++;
-            printf("| %s | %.0f | %u / %u / %u | %u / %u | %.1f | %.1f | %.4f / %.4f | %.2f / %.2f | %u |\n", r->name,
-                   r->seconds, r->tr_min, r->tr_med, r->tr_max, r->ds_med, r->ds_max, r->cpu, r->uart, r->f64_med,
-                   r->f64_max, r->opt_med, r->opt_max, r->mismatches);
+            printf("| %s | %.0f | %u / %u / %u | %u / %u | %.1f | %.1f | %.4f / %.4f | %.2f / %.2f | %u | %u |\n",
+                   r->name, r->seconds, r->tr_min, r->tr_med, r->tr_max, r->ds_med, r->ds_max, r->cpu, r->uart,
+                   r->f64_med, r->f64_max, r->opt_med, r->opt_max, r->saturated, r->mismatches);
             if (r->windows > 0 && r->f64_max > all_f64_max) {
                 all_f64_max = r->f64_max;
             }
@@ -346,6 +346,9 @@ int main(int argc, char **argv)
         free(opts);
     }
     m0_line(dir_exe, m0_elf);
+    printf("\nThe optical figure is gyro-only drift: the sensor's, with the bias the device estimated at rest;\n"
+           "'saturated' counts samples with a gyro axis beyond +-1000 dps (the paper's range: the excess turn is lost)\n"
+           "or an accelerometer axis beyond +-8 g.\n");
     printf("\nBROAD: D. Laidig, M. Caruso, A. Cereatti, T. Seel, Data 2021, 6(7), 72 (CC BY 4.0).\n");
     for (i = 0; i < n; i++) {
         free(paths[i]);

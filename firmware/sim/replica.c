@@ -235,7 +235,18 @@ static void on_segment(replica_t *r)
         on_sample(r, wire, r->seg_len + 1u, u16(f + 2), u32(f + 4), f + 8);
         break;
     case FRAME_TYPE_COMPACT:
+        /* no accel counts: the replica cannot replay it, only count its flags */
+        if (plen != FRAME_COMPACT_PAYLOAD) {
+            r->bad++;
+            return;
+        }
         r->frames[3]++;
+        if (f[8 + 14] & FRAME_STATUS_SENSOR_FAULT) {
+            r->fault_samples++;
+        }
+        if (f[8 + 14] & (FRAME_STATUS_GYRO_SATURATED | FRAME_STATUS_ACCEL_SATURATED)) {
+            r->saturated++;
+        }
         break;
     case FRAME_TYPE_EVENT:
         if (plen != FRAME_EVENT_PAYLOAD) {

@@ -12,7 +12,10 @@
 #include "sim_avr.h"
 #include "sim_elf.h"
 
+/* the simulated CPU clock: the firmware's F_CPU (8 MHz unless built otherwise) */
+#ifndef RIG_HZ
 #define RIG_HZ 8000000u
+#endif
 
 /* A growing list of cycle counts, one per call of a function. */
 typedef struct {

@@ -217,11 +217,13 @@ static int stats(char *buf, size_t cap, const char *name, const rig_timing_t *t)
 void session_tracker_cycles(const session_t *s, rig_timing_t *out)
 {
     const rig_timing_t *a = &s->board.fn[RIG_TRACKER_STEP].t, *b = &s->board.fn[RIG_E123_Q14].t;
-    size_t i, n = a->n < b->n ? a->n : b->n;
+    /* compact frames send the quaternion: no E123 to add */
+    const int with_e = b->n > 0;
+    size_t i, n = with_e && b->n < a->n ? b->n : a->n;
     out->n = out->cap = n;
     out->v = malloc((n ? n : 1) * sizeof *out->v);
     for (i = 0; i < n && out->v; i++) {
-        out->v[i] = a->v[i] + b->v[i];
+        out->v[i] = a->v[i] + (with_e ? b->v[i] : 0u);
     }
     if (out->v == NULL) {
         out->n = 0;

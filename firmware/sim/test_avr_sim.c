@@ -4,7 +4,7 @@
  * stderr, and the recorded run is also decoded by the project's own decoder
  * (npm run cli -- decode).
  *
- *   test_avr_sim SIM ELF ELF_9600 VECTORS_DIR */
+ *   test_avr_sim SIM ELF ELF_9600 ELF_COMPACT VECTORS_DIR */
 #define _XOPEN_SOURCE 700
 #include <math.h>
 #include <stdarg.h>
@@ -38,7 +38,7 @@ typedef struct {
     unsigned bad;        /* segments that are not frames */
 } run_t;
 
-static const char *sim, *elf, *elf_9600, *vectors;
+static const char *sim, *elf, *elf_9600, *elf_compact, *vectors;
 static char input[1024], tmp_out[256], tmp_err[256];
 
 static uint16_t u16(const uint8_t *p)
@@ -157,7 +157,7 @@ static double num(const run_t *r, const char *key)
 }
 
 typedef struct {
-    unsigned samples, faults, saturated, infos, boots, gaps, bad_spacing;
+    unsigned samples, compacts, faults, saturated, infos, boots, gaps, bad_spacing;
     unsigned events[6];
     int32_t last_value[6];
     double first_fault_s, last_fault_s, fault_event_s;
@@ -187,9 +187,13 @@ static void tally(const run_t *r, tally_t *t)
             if (f->payload[0] == FRAME_EVENT_SENSOR_FAULT && t->fault_event_s < 0) {
                 t->fault_event_s = f->time_us / 1e6;
             }
-        } else if (f->type == FRAME_TYPE_SAMPLE) {
-            const uint8_t status = f->payload[30];
-            t->samples++;
+        } else if (f->type == FRAME_TYPE_SAMPLE || f->type == FRAME_TYPE_COMPACT) {
+            const uint8_t status = f->payload[f->type == FRAME_TYPE_SAMPLE ? 30 : 14];
+            if (f->type == FRAME_TYPE_SAMPLE) {
+                t->samples++;
+            } else {
+                t->compacts++;
+            }
             if (have) {
                 t->gaps += f->seq != next;
                 t->bad_spacing += f->time_us - last_time != 10000u * (uint16_t)(f->seq - next + 1u);
@@ -347,6 +351,62 @@ static void link_cases(void)
           (int)t.last_value[FRAME_EVENT_FRAMES_DROPPED]);
     done(&r);
 
+    /* compact frames (BOARD_COMPACT, for a BLE module): the quaternion at
+     * 100 Hz in 24 bytes a frame, the same attitude as E123 of the full run */
+    {
+        run_t full;
+        const frame_t *a = NULL, *b = NULL;
+        double ang = 99.0;
+        run(&full, elf, "--in '%s' --seconds 10", input);
+        run(&r, elf_compact, "--in '%s' --seconds 10", input);
+        tally(&r, &t);
+        check(r.status == 0 && t.compacts >= 990 && t.samples == 0 && t.gaps == 0 && r.bad == 0 && t.saturated > 0 &&
+                  num(&r, "uart_use_pct") < 30.0,
+              "compact frames: the quaternion at 100 Hz without gaps, saturation flagged, under 30 % of the UART",
+              "%u compact, %u sample frames, %u gaps, %u bad, %u saturated, UART %.1f %%", t.compacts, t.samples, t.gaps,
+              r.bad, t.saturated, num(&r, "uart_use_pct"));
+        for (i = r.n; i-- > 0 && a == NULL;) {
+            if (r.f[i].type == FRAME_TYPE_COMPACT) {
+                a = &r.f[i];
+            }
+        }
+        for (i = 0; a != NULL && i < full.n; i++) {
+            if (full.f[i].type == FRAME_TYPE_SAMPLE && full.f[i].seq == a->seq) {
+                b = &full.f[i];
+            }
+        }
+        if (a != NULL && b != NULL) {
+            double q[4], e[9], m[9], sx, sy, sz;
+            int k, j;
+            for (k = 0; k < 4; k++) {
+                q[k] = (int16_t)u16(a->payload + 2 * k) / 16384.0;
+            }
+            for (k = 0; k < 9; k++) {
+                e[k] = (int16_t)u16(b->payload + 2 * k) / 16384.0;
+            }
+            /* M = R(q)^T E (column-major); the angle between them from its
+             * skew part (well conditioned near 0, unlike the trace) */
+            {
+                const double w = q[0], x = q[1], y = q[2], z = q[3];
+                const double rq[9] = { w * w + x * x - y * y - z * z, 2 * (x * y + w * z), 2 * (x * z - w * y),
+                                       2 * (x * y - w * z), w * w - x * x + y * y - z * z, 2 * (y * z + w * x),
+                                       2 * (x * z + w * y), 2 * (y * z - w * x), w * w - x * x - y * y + z * z };
+                for (k = 0; k < 3; k++) {
+                    for (j = 0; j < 3; j++) {
+                        m[3 * j + k] = rq[3 * k] * e[3 * j] + rq[3 * k + 1] * e[3 * j + 1] + rq[3 * k + 2] * e[3 * j + 2];
+                    }
+                }
+            }
+            sx = (m[5] - m[7]) / 2.0, sy = (m[6] - m[2]) / 2.0, sz = (m[1] - m[3]) / 2.0;
+            ang = asin(fmin(1.0, sqrt(sx * sx + sy * sy + sz * sz))) * 180.0 / 3.14159265358979323846;
+        }
+        check(a != NULL && b != NULL && ang < 0.01,
+              "the compact quaternion is the attitude of the full frames' E123 at the same sample (Q14 rounding)",
+              "seq %d: %.4f deg apart", a ? (int)a->seq : -1, ang);
+        done(&full);
+        done(&r);
+    }
+
     /* reset the MCU mid-stream */
     run(&r, elf, "--in '%s' --seconds 4 --reset-at 2.0137", input);
     tally(&r, &t);
@@ -394,14 +454,15 @@ static void cli_cases(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 5) {
-        fprintf(stderr, "usage: test_avr_sim SIM ELF ELF_9600 VECTORS_DIR\n");
+    if (argc != 6) {
+        fprintf(stderr, "usage: test_avr_sim SIM ELF ELF_9600 ELF_COMPACT VECTORS_DIR\n");
         return 2;
     }
     sim = argv[1];
     elf = argv[2];
     elf_9600 = argv[3];
-    vectors = argv[4];
+    elf_compact = argv[4];
+    vectors = argv[5];
     snprintf(input, sizeof input, "%s/broad07_excerpt.csv.gz", vectors);
     snprintf(tmp_out, sizeof tmp_out, "/tmp/pitatto-test-avr-%d.bin", (int)getpid());
     snprintf(tmp_err, sizeof tmp_err, "/tmp/pitatto-test-avr-%d.err", (int)getpid());
@@ -410,10 +471,11 @@ int main(int argc, char **argv)
     }
     /* relative paths are the Makefile's (firmware/) */
     {
-        static char abs_sim[1024], abs_elf[1024], abs_9600[1024], abs_in[1024];
+        static char abs_sim[1024], abs_elf[1024], abs_9600[1024], abs_compact[1024], abs_in[1024];
         if (realpath(sim, abs_sim)) sim = abs_sim;
         if (realpath(elf, abs_elf)) elf = abs_elf;
         if (realpath(elf_9600, abs_9600)) elf_9600 = abs_9600;
+        if (realpath(elf_compact, abs_compact)) elf_compact = abs_compact;
         if (realpath(input, abs_in)) snprintf(input, sizeof input, "%s", abs_in);
     }
     recorded_case();

@@ -79,7 +79,14 @@ function webBench(args) {
   runOrFail('node', ['--import', tsx, join(web, 'bench', 'web.ts'), ...args], 'the web bench', { cwd: web });
 }
 
-const benches = { accuracy, core, web: webBench };
+function firmware(args) {
+  const dir = args.find((a) => !a.startsWith('-')) ?? (existsSync(DEFAULT_BROAD) ? DEFAULT_BROAD : null);
+  if (!dir) throw new SetupError('name the folder of BROAD trials: npm run bench -- firmware DIR (see README.md for where to get BROAD)');
+  if (!existsSync(dir)) throw new SetupError(`no such folder: ${dir}`);
+  runOrFail('make', ['-s', '-C', join(root, 'firmware'), 'bench-avr', `BROAD=${resolve(dir)}`], 'the firmware bench');
+}
+
+const benches = { accuracy, core, web: webBench, firmware };
 
 const [name, ...args] = process.argv.slice(2);
 if (!name || !Object.hasOwn(benches, name)) {

@@ -42,6 +42,16 @@ const commands = {
     setup: () => quietly(buildFirmwareHost),
     exec: [join(root, 'firmware', 'build', 'pitatto-sim')],
   },
+  'firmware-sim': {
+    setup: () => {
+      const r = run('make', ['-s', '-C', join(root, 'firmware'), 'sim-avr'], { capture: true });
+      if (r.status !== 0) {
+        process.stderr.write(r.stdout + r.stderr);
+        throw new SetupError('the simavr harness build failed (make -C firmware sim-avr)');
+      }
+    },
+    exec: [join(root, 'firmware', 'build', 'pitatto-avr-sim')],
+  },
   cli: {
     setup: () => quietly(ensureWasm),
     // tsx by absolute URL: the user's working directory need not see web/node_modules

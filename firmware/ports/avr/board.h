@@ -1,5 +1,5 @@
 /* The board the AVR port runs on: an ATmega328P at 8 MHz (Arduino Pro Mini
- * 3.3 V, or a Nano with its fuses left at 16 MHz: see firmware/README.md),
+ * 3.3 V; a 16 MHz Nano or Uno with make F_CPU=16000000, firmware/README.md),
  * an MPU-6050 on the I2C pins, the serial TX pin to the link, an LED, a
  * button. */
 #ifndef PITATTO_AVR_BOARD_H
@@ -15,6 +15,9 @@
 #define BOARD_BAUD 115200UL      /* UART to USB serial, HC-05, HM-10 or NUS module */
 #endif
 #define BOARD_TWI_HZ 400000UL    /* I2C fast mode */
+#ifndef BOARD_COMPACT
+#define BOARD_COMPACT 0          /* 1: compact sample frames (quaternion, no accel), for slow BLE links */
+#endif
 
 #define BOARD_GYRO_FS_DPS 1000u  /* MPU-6050 FS_SEL 2 */
 #define BOARD_ACCEL_FS_G 8u      /* AFS_SEL 2 */

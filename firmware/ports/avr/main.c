@@ -136,6 +136,7 @@ int main(void)
     ds.accel_fs_g = BOARD_ACCEL_FS_G;
     ds.sensor_model = model;
     ds.name = BOARD_NAME;
+    ds.compact = BOARD_COMPACT;
     device_init(&device, &ds);
 
     tick = clock_ticks();
