@@ -2,8 +2,10 @@
 // The page is built and served by `vite preview` on its own port; Playwright never downloads a browser.
 import { defineConfig } from '@playwright/test';
 
-/** Port of the page under test: not the dev server's 5173, so both can run at once. */
-const E2E_PORT = 4317;
+/** Port of the page under test: not the dev server's 5173, so both can run at once (PITATTO_E2E_PORT overrides). */
+const E2E_PORT = Number(process.env.PITATTO_E2E_PORT ?? 4317);
+/** The build under test (PITATTO_E2E_DIST overrides, so two checkouts' runs never share one). */
+const E2E_DIST = process.env.PITATTO_E2E_DIST ?? 'dist';
 const url = `http://127.0.0.1:${E2E_PORT}/`;
 const vite = 'node node_modules/vite/bin/vite.js';
 
@@ -11,7 +13,7 @@ export default defineConfig({
   testDir: '../tests/e2e',
   testMatch: '*.spec.ts',
   // Playwright empties this folder at the start of a run; the specs' own files go to ../tests/e2e/.output/
-  outputDir: '../tests/e2e/.output/results',
+  outputDir: `../tests/e2e/.output/results${E2E_DIST === 'dist' ? '' : `-${E2E_DIST}`}`,
   globalSetup: '../tests/e2e/global-setup.ts',
   // maps @playwright/test for the specs, which live outside web/ and its node_modules
   tsconfig: '../tests/e2e/tsconfig.run.json',
@@ -44,7 +46,7 @@ export default defineConfig({
   },
   webServer: {
     // the WASM decoder first (a no-op when up to date), then the production build, then its preview
-    command: `node tools/build-wasm.mjs && ${vite} build --logLevel warn && ${vite} preview --port ${E2E_PORT} --strictPort --host 127.0.0.1`,
+    command: `node tools/build-wasm.mjs && ${vite} build --logLevel warn --outDir ${E2E_DIST} && ${vite} preview --outDir ${E2E_DIST} --port ${E2E_PORT} --strictPort --host 127.0.0.1`,
     url,
     reuseExistingServer: !process.env.CI,
     timeout: 240_000,
