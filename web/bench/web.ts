@@ -1,7 +1,10 @@
 // The page's speed in headless Debian Chromium, on the production build (web/dist) with the demo
 // device feeding 100 Hz (the virtual sensor in a Worker, 50 ms chunks of 5 samples):
 //   (a) sample arrival to drawn frame: the oldest sample a frame shows, from its chunk reaching the
-//       page (performance.now() in the link's onChunk) to the end of the rAF draw that showed it;
+//       page (performance.now() in the link's onChunk) to the end of the WebGL draw that showed it
+//       (drawn at once after the chunk, AttitudeScene.present(), or by the next animation frame when
+//       a draw happened less than a display frame before; either way the compositor shows it at the
+//       next vsync);
 //   (b) main-thread work per frame: the page's decoding since the previous draw plus the draw
 //       (window.__pitatto.timing(), app/FrameTiming.ts), every rAF callback of a frame summed (an
 //       init script wraps requestAnimationFrame), long tasks (PerformanceObserver), and Chromium's

@@ -12,7 +12,7 @@ export interface TimingSnapshot {
   frames: number;
   /** Oldest undrawn sample's arrival (its chunk reached the page) to the end of the draw showing it; NaN when the frame showed no new sample. */
   latency_ms: number[];
-  /** The animation-frame draw alone (orbit update + three.js render). */
+  /** The draw alone (orbit update + three.js render). */
   draw_ms: number[];
   /** Decoding since the previous draw plus this draw. */
   work_ms: number[];
@@ -36,7 +36,7 @@ export class FrameTiming {
     this.decode_ms += end_ms - start_ms;
   }
 
-  /** The scene drew an animation frame (AttitudeScene.onDrawn). */
+  /** The scene drew (AttitudeScene.onDrawn: an animation frame or present()). */
   readonly drawn = (start_ms: number, end_ms: number): void => {
     const i = this.frames % CAPACITY;
     this.latency[i] = end_ms - this.pendingAt_ms;

@@ -288,6 +288,8 @@ export class PitattoApp {
           this.stream.push(chunk, this.onFrame);
           this.timing.decoded(this.chunkAt_ms, performance.now());
           this.chunkAt_ms = Number.NaN;
+          // the chunk's last attitude goes on screen now, not an animation frame later
+          this.scene?.present();
         }
       },
       onClose: (reason, detail) => {

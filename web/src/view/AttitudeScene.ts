@@ -27,6 +27,10 @@ const ARROW_LENGTH_M = 0.3;
 const CAMERA_TARGET = new Vector3(0, -0.06, 0);
 const CAMERA_HOME = new Vector3(1.0, 0.32, 1.18);
 const CAMERA_DISTANCE_M = CAMERA_HOME.distanceTo(CAMERA_TARGET);
+/** The display frame assumed until animation frames have measured it (60 Hz), and the range a measurement may take. */
+const FRAME_DEFAULT_MS = 1000 / 60;
+const FRAME_MIN_MS = 1000 / 240;
+const FRAME_MAX_MS = 1000 / 30;
 
 /**
  * Camera presets: the world direction from the target to the camera. World +Y is reference x₀
@@ -50,7 +54,8 @@ const _q = new Quaternion();
  * Reference coordinates map to three.js world coordinates by a fixed rotation: reference x (the
  * shank's direction at boot, "up") is world +Y, reference y (forward) is world +Z (toward the
  * default camera) and reference z is world +X. The scene draws only when the attitude changed,
- * the camera moved or the canvas was resized.
+ * the camera moved or the canvas was resized: on the next animation frame, or at once through
+ * present() when new samples arrive.
  */
 export class AttitudeScene {
   readonly canvas: HTMLCanvasElement;
@@ -68,10 +73,17 @@ export class AttitudeScene {
   /** The attitude to show, column-major E123 in reference coordinates. */
   private readonly e123 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
   private attitudeDirty = true;
+  /** Something changed since the last draw: the attitude, the camera, the leg or the context. */
+  private needsDraw = true;
   private frameId = 0;
+  /** performance.now() at the end of the last draw. */
+  private lastDraw_ms = Number.NEGATIVE_INFINITY;
+  /** The display's frame interval, measured from consecutive animation frames. */
+  private frame_ms = FRAME_DEFAULT_MS;
+  private lastFrameTs = Number.NaN;
   /**
-   * Called after each animation-frame draw with performance.now() at its start and end (the
-   * page's timing for the bench); null by default.
+   * Called after each draw (an animation frame's or present()'s) with performance.now() at its
+   * start and end (the page's timing for the bench); null by default.
    */
   onDrawn: ((start_ms: number, end_ms: number) => void) | null = null;
   private disposed = false;
@@ -186,8 +198,22 @@ export class AttitudeScene {
 
   /** Schedules one draw on the next animation frame (at most one is pending). */
   readonly requestRender = (): void => {
+    this.needsDraw = true;
     if (this.frameId === 0 && !this.disposed) this.frameId = requestAnimationFrame(this.tick);
   };
+
+  /**
+   * Draws a new attitude now, so that it reaches the screen at the next vsync rather than a
+   * frame later: a sample that arrives just after an animation frame's callback would otherwise
+   * wait for the next one. At most about one draw per display frame: within a frame of the last
+   * draw, the pending animation frame draws it. Call once after a batch of setAttitude().
+   */
+  present(): void {
+    if (this.disposed || !this.attitudeDirty) return;
+    const start_ms = performance.now();
+    if (start_ms - this.lastDraw_ms < this.frame_ms) return;
+    this.draw(start_ms);
+  }
 
   /** Draws now. */
   render(): void {
@@ -201,15 +227,26 @@ export class AttitudeScene {
       this.attitudeDirty = false;
     }
     this.renderer.render(this.scene, this.camera);
+    this.needsDraw = false;
   }
 
-  private readonly tick = (): void => {
+  private draw(start_ms: number): void {
+    this.render();
+    this.lastDraw_ms = performance.now();
+    this.onDrawn?.(start_ms, this.lastDraw_ms);
+  }
+
+  private readonly tick = (ts: number): void => {
     this.frameId = 0;
     const start_ms = performance.now();
+    // consecutive frames measure the display (a gap means the loop was idle, not a slow display)
+    const dt = ts - this.lastFrameTs;
+    if (dt >= FRAME_MIN_MS && dt <= FRAME_MAX_MS) this.frame_ms += 0.1 * (dt - this.frame_ms);
+    this.lastFrameTs = ts;
     // while damping settles, update() moves the camera and its 'change' asks for the next frame
     this.controls.update();
-    this.render();
-    this.onDrawn?.(start_ms, performance.now());
+    // present() may have drawn everything since this frame was asked for
+    if (this.needsDraw) this.draw(start_ms);
   };
 
   private readonly resize = (): void => {
