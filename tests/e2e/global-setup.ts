@@ -4,6 +4,7 @@
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { concat } from '../../web/src/gyro/test/helpers.ts';
 import {
   DATA_DIR,
   REPO_ROOT,
@@ -41,16 +42,6 @@ function segments(bytes: Uint8Array): Uint8Array[] {
     }
   }
   if (start < bytes.length) out.push(bytes.subarray(start));
-  return out;
-}
-
-function concat(parts: Uint8Array[]): Uint8Array {
-  const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
-  let at = 0;
-  for (const p of parts) {
-    out.set(p, at);
-    at += p.length;
-  }
   return out;
 }
 
