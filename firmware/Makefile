@@ -194,7 +194,9 @@ SIM_AVR_BENCH := $(BUILD)/pitatto-avr-bench
 SIM_CFLAGS := $(filter-out -std=c99,$(CFLAGS)) -std=gnu99 -I/usr/include/simavr
 SIM_LDLIBS := -lsimavr -lsimavrparts -lm
 SIM_MODULES := $(filter-out sim/main.c sim/bench.c sim/test_%.c,$(wildcard sim/*.c))
-SIM_MODULE_OBJ := $(SIM_MODULES:%.c=$(BUILD)/%.o)
+# and the f64 rotation reference that replica.c measures against (a test helper)
+REF64_OBJ := $(BUILD)/tests/ref64.o
+SIM_MODULE_OBJ := $(SIM_MODULES:%.c=$(BUILD)/%.o) $(REF64_OBJ)
 
 $(BUILD)/sim/%.o: sim/%.c
 	@mkdir -p $(@D)
@@ -231,7 +233,7 @@ test-avr: avr-test-programs
 
 DEPS += $(AVR_OBJ:.o=.d) $(AVR_BUILD)/uart-9600.d $(AVR_BUILD)/main-compact.d $(AVR_BUILD)/ref_quat.d $(AVR_BUILD)/ref_tracker.d $(AVR_BUILD)/ports/avr/test_fixed.d \
         $(BUILD)/sim/main.d $(BUILD)/sim/bench.d $(BUILD)/sim/test_avr_sim.d $(BUILD)/sim/test_avr_fixed.d \
-        $(SIM_MODULE_OBJ:.o=.d)
+        $(SIM_MODULES:%.c=$(BUILD)/%.d)
 
 # ---- Cortex-M0 port: the same core on a BBC micro:bit (nRF51) in QEMU ----
 
@@ -254,7 +256,7 @@ $(M0_ELF): $(M0_OBJ) ports/qemu-m0/m0.ld
 m0: $(M0_ELF)
 	@arm-none-eabi-size $(M0_ELF)
 
-$(BUILD)/test_m0: $(BUILD)/ports/qemu-m0/test_m0.o $(BUILD)/sim/replica.o $(CORE_OBJ) $(BUILD)/tests/check.o
+$(BUILD)/test_m0: $(BUILD)/ports/qemu-m0/test_m0.o $(BUILD)/sim/replica.o $(REF64_OBJ) $(CORE_OBJ) $(BUILD)/tests/check.o
 	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
 
 $(BUILD)/ports/qemu-m0/test_m0.o: ports/qemu-m0/test_m0.c

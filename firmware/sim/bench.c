@@ -19,7 +19,6 @@
 #define _XOPEN_SOURCE 700
 #include <dirent.h>
 #include <libgen.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +26,7 @@
 #include <unistd.h>
 
 #include "session.h"
+#include "../tests/ref64.h"
 
 #define PROG "pitatto-avr-bench"
 #define MAX_TRIALS 64
@@ -50,30 +50,6 @@ static int cmp_d(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
-}
-
-/* column-major rotation of a unit quaternion w x y z (sensor -> world) */
-static void quat_matrix(const double q[4], double r[9])
-{
-    const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-    r[0] = 1 - 2 * (y * y + z * z), r[3] = 2 * (x * y - w * z), r[6] = 2 * (x * z + w * y);
-    r[1] = 2 * (x * y + w * z), r[4] = 1 - 2 * (x * x + z * z), r[7] = 2 * (y * z - w * x);
-    r[2] = 2 * (x * z - w * y), r[5] = 2 * (y * z + w * x), r[8] = 1 - 2 * (x * x + y * y);
-}
-
-static void relative(const double a[9], const double b[9], double out[9])
-{
-    int r, c, k;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            double s = 0.0;
-            for (k = 0; k < 3; k++) {
-                s += a[3 * r + k] * b[3 * c + k];
-            }
-            out[3 * c + r] = s;
-        }
-    }
 }
 
 static void run_trial(const char *elf, const char *path, double seconds, result_t *res)
@@ -122,14 +98,15 @@ static void run_trial(const char *elf, const char *path, double seconds, result_
     for (i = 0; err && opt && i + WINDOW < n; i += STEP) {
         double d[9], f[9], qa[9], qb[9], o_rel[9];
         const double *q0 = s.quat_ref + 4 * i, *q1 = s.quat_ref + 4 * (i + WINDOW);
-        replica_relative(s.stream.e_dev, i, i + WINDOW, d);
-        replica_relative(s.stream.e_ref, i, i + WINDOW, f);
-        err[nw++] = replica_angle(d, f) * DEG;
+        /* the rotations from registration i to i + WINDOW */
+        ref64_mul_at(s.stream.e_dev + 9 * i, s.stream.e_dev + 9 * (i + WINDOW), d);
+        ref64_mul_at(s.stream.e_ref + 9 * i, s.stream.e_ref + 9 * (i + WINDOW), f);
+        err[nw++] = ref64_angle_rad(d, f) * DEG;
         if (q0[0] == q0[0] && q1[0] == q1[0]) {
-            quat_matrix(q0, qa);
-            quat_matrix(q1, qb);
-            relative(qa, qb, o_rel);
-            opt[no++] = replica_angle(d, o_rel) * DEG; /* over 60 s: deg per minute */
+            ref64_from_quat(q0, qa);
+            ref64_from_quat(q1, qb);
+            ref64_mul_at(qa, qb, o_rel);
+            opt[no++] = ref64_angle_rad(d, o_rel) * DEG; /* over 60 s: deg per minute */
         }
     }
     res->windows = (unsigned)nw;

@@ -1,9 +1,10 @@
-/* Frame split, replica comparison and f64 reference (see replica.h). */
-#include <math.h>
+/* Frame split, replica comparison and the f64 reference integration, on
+ * tests/ref64 (see replica.h). */
 #include <stdlib.h>
 #include <string.h>
 
 #include "replica.h"
+#include "../tests/ref64.h"
 
 static uint16_t u16(const uint8_t *p)
 {
@@ -13,78 +14,6 @@ static uint16_t u16(const uint8_t *p)
 static uint32_t u32(const uint8_t *p)
 {
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
-/* column-major 3x3 */
-static void mat_mul(const double a[9], const double b[9], double out[9])
-{
-    int r, c, k;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            double s = 0.0;
-            for (k = 0; k < 3; k++) {
-                s += a[3 * k + r] * b[3 * c + k];
-            }
-            out[3 * c + r] = s;
-        }
-    }
-}
-
-static void identity(double m[9])
-{
-    int i;
-    for (i = 0; i < 9; i++) {
-        m[i] = (i % 4 == 0) ? 1.0 : 0.0;
-    }
-}
-
-/* exact rotation of rotation vector phi */
-static void rodrigues(const double phi[3], double r[9])
-{
-    const double th2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
-    double a = 1.0, b = 0.5, k[9], k2[9];
-    int i;
-    if (th2 > 0.0) {
-        const double th = sqrt(th2), sh = sin(th / 2.0);
-        a = sin(th) / th;
-        b = 2.0 * sh * sh / th2;
-    }
-    k[0] = 0.0, k[1] = phi[2], k[2] = -phi[1];
-    k[3] = -phi[2], k[4] = 0.0, k[5] = phi[0];
-    k[6] = phi[1], k[7] = -phi[0], k[8] = 0.0;
-    mat_mul(k, k, k2);
-    for (i = 0; i < 9; i++) {
-        r[i] = ((i % 4 == 0) ? 1.0 : 0.0) + a * k[i] + b * k2[i];
-    }
-}
-
-double replica_angle(const double a[9], const double b[9])
-{
-    double at[9], m[9], s[3];
-    int r, c;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            at[3 * c + r] = a[3 * r + c];
-        }
-    }
-    mat_mul(at, b, m);
-    s[0] = (m[5] - m[7]) / 2.0;
-    s[1] = (m[6] - m[2]) / 2.0;
-    s[2] = (m[1] - m[3]) / 2.0;
-    return atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), (m[0] + m[4] + m[8] - 1.0) / 2.0);
-}
-
-void replica_relative(const double *series, size_t i, size_t j, double out[9])
-{
-    const double *a = series + 9 * i, *b = series + 9 * j;
-    double at[9];
-    int r, c;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            at[3 * c + r] = a[3 * r + c];
-        }
-    }
-    mat_mul(at, b, out);
 }
 
 void replica_init(replica_t *r, int keep_series)
@@ -133,7 +62,7 @@ static void on_info(replica_t *r, uint16_t seq, const uint8_t *p, size_t n)
     r->next_seq = 0;
     r->fs_rad_s = s.tracker.gyro_fs_dps * 3.14159265358979323846 / 180.0;
     r->k_rad = r->fs_rad_s / 32768.0 / 256.0 / (s.tracker.rate_hz ? s.tracker.rate_hz : 1u);
-    identity(r->ref);
+    ref64_identity(r->ref);
     r->n = 0;
 }
 
@@ -183,8 +112,8 @@ static void on_sample(replica_t *r, const uint8_t *wire, size_t wire_len, uint16
             rate_q8 = rate_q8 < -TRACKER_RATE_Q8_MAX ? -TRACKER_RATE_Q8_MAX : rate_q8;
             phi[i] = rate_q8 * r->k_rad;
         }
-        rodrigues(phi, rot);
-        mat_mul(r->ref, rot, next);
+        ref64_rodrigues(phi, rot);
+        ref64_mul(r->ref, rot, next);
         memcpy(r->ref, next, sizeof next);
     }
     r->compared++;

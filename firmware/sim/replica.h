@@ -46,9 +46,4 @@ void replica_init(replica_t *r, int keep_series);
 void replica_byte(replica_t *r, uint8_t b);
 void replica_free(replica_t *r);
 
-/* Angle (rad) between two rotations given column-major. */
-double replica_angle(const double a[9], const double b[9]);
-/* Relative rotation from registration instant i to j of a series: a_i^T a_j. */
-void replica_relative(const double *series, size_t i, size_t j, double out[9]);
-
 #endif

@@ -6,6 +6,7 @@
 
 #include "check.h"
 #include "gait.h"
+#include "ref64.h"
 #include "wire.h"
 #include "../core/device.h"
 
@@ -228,34 +229,13 @@ static void run_case(void)
         mirror_ok &= memcmp(mirror.e123_q30, device_tracker(&d)->e123_q30, sizeof mirror.e123_q30) == 0;
         {
             /* exact f64 of the same counts minus the same bias */
-            double phi[3], th, aa, bb, kx[9], r[9], out9[9];
-            int rr, cc, kk;
+            double phi[3], r[9], out9[9];
+            int rr;
             for (j = 0; j < 3; j++) {
                 phi[j] = rate_q8[j] / 256.0 * k;
             }
-            th = sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]);
-            aa = th > 0 ? sin(th) / th : 1.0;
-            bb = th > 0 ? 2.0 * sin(th / 2) * sin(th / 2) / (th * th) : 0.5;
-            kx[0] = 0, kx[1] = phi[2], kx[2] = -phi[1], kx[3] = -phi[2], kx[4] = 0, kx[5] = phi[0];
-            kx[6] = phi[1], kx[7] = -phi[0], kx[8] = 0;
-            for (cc = 0; cc < 3; cc++) {
-                for (rr = 0; rr < 3; rr++) {
-                    double k2 = 0;
-                    for (kk = 0; kk < 3; kk++) {
-                        k2 += kx[3 * kk + rr] * kx[3 * cc + kk];
-                    }
-                    r[3 * cc + rr] = (rr == cc) + aa * kx[3 * cc + rr] + bb * k2;
-                }
-            }
-            for (cc = 0; cc < 3; cc++) {
-                for (rr = 0; rr < 3; rr++) {
-                    double s = 0;
-                    for (kk = 0; kk < 3; kk++) {
-                        s += e_ref[3 * kk + rr] * r[3 * cc + kk];
-                    }
-                    out9[3 * cc + rr] = s;
-                }
-            }
+            ref64_rodrigues(phi, r);
+            ref64_mul(e_ref, r, out9);
             memcpy(e_ref, out9, sizeof out9);
             for (rr = 0; rr < 9; rr++) {
                 max_err = fmax(max_err, fabs(device_tracker(&d)->e123_q30[rr] / 1073741824.0 - e_ref[rr]));

@@ -6,6 +6,7 @@
 
 #include "check.h"
 #include "gait.h"
+#include "ref64.h"
 #include "../core/fixed.h"
 #include "../core/tracker.h"
 
@@ -19,50 +20,6 @@ static double k_exact(const tracker_settings_t *s)
     return s->gyro_fs_dps * PI / 180.0 / 32768.0 / s->rate_hz; /* rad per count per sample */
 }
 
-static void mat_identity(double m[9])
-{
-    int i;
-    for (i = 0; i < 9; i++) {
-        m[i] = (i % 4 == 0) ? 1.0 : 0.0;
-    }
-}
-
-/* column-major 3x3: m[3*col + row] */
-static void mat_mul(const double a[9], const double b[9], double out[9])
-{
-    int r, c, k;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            double s = 0.0;
-            for (k = 0; k < 3; k++) {
-                s += a[3 * k + r] * b[3 * c + k];
-            }
-            out[3 * c + r] = s;
-        }
-    }
-}
-
-/* exact rotation matrix of rotation vector phi (rad) */
-static void rodrigues(const double phi[3], double r[9])
-{
-    double th2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
-    double th = sqrt(th2), a = 1.0, b = 0.5, k[9], k2[9];
-    int i;
-    if (th > 0.0) {
-        double sh = sin(th / 2.0);
-        a = sin(th) / th;
-        b = 2.0 * sh * sh / th2;
-    }
-    /* [phi]x, column-major */
-    k[0] = 0.0, k[1] = phi[2], k[2] = -phi[1];
-    k[3] = -phi[2], k[4] = 0.0, k[5] = phi[0];
-    k[6] = phi[1], k[7] = -phi[0], k[8] = 0.0;
-    mat_mul(k, k, k2);
-    for (i = 0; i < 9; i++) {
-        r[i] = ((i % 4 == 0) ? 1.0 : 0.0) + a * k[i] + b * k2[i];
-    }
-}
-
 static void ref_step(double e[9], const int32_t rate_q8[3], double k)
 {
     double phi[3], r[9], out[9];
@@ -70,8 +27,8 @@ static void ref_step(double e[9], const int32_t rate_q8[3], double k)
     for (i = 0; i < 3; i++) {
         phi[i] = rate_q8[i] / 256.0 * k;
     }
-    rodrigues(phi, r);
-    mat_mul(e, r, out);
+    ref64_rodrigues(phi, r);
+    ref64_mul(e, r, out);
     memcpy(e, out, sizeof out);
 }
 
@@ -81,23 +38,6 @@ static void fixed_to_double(const tracker_t *t, double e[9])
     for (i = 0; i < 9; i++) {
         e[i] = t->e123_q30[i] / 1073741824.0;
     }
-}
-
-/* angle of a^T b, rad */
-static double angle_between(const double a[9], const double b[9])
-{
-    double m[9], at[9], s[3];
-    int r, c;
-    for (c = 0; c < 3; c++) {
-        for (r = 0; r < 3; r++) {
-            at[3 * c + r] = a[3 * r + c];
-        }
-    }
-    mat_mul(at, b, m);
-    s[0] = (m[5] - m[7]) / 2.0;
-    s[1] = (m[6] - m[2]) / 2.0;
-    s[2] = (m[1] - m[3]) / 2.0;
-    return atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), (m[0] + m[4] + m[8] - 1.0) / 2.0);
 }
 
 /* max |E^T E - I| */
@@ -118,16 +58,13 @@ static double ortho_error(const double e[9])
     return worst;
 }
 
-/* Q14 quaternion -> rotation matrix (column-major), then angle to e */
+/* Q14 quaternion -> rotation matrix, then angle to e */
 static double quat_angle_to(const q14_t q14[4], const double e[9])
 {
-    double w = q14[0] / 16384.0, x = q14[1] / 16384.0, y = q14[2] / 16384.0, z = q14[3] / 16384.0;
-    double n = sqrt(w * w + x * x + y * y + z * z), r[9];
-    w /= n, x /= n, y /= n, z /= n;
-    r[0] = 1 - 2 * (y * y + z * z), r[3] = 2 * (x * y - w * z), r[6] = 2 * (x * z + w * y);
-    r[1] = 2 * (x * y + w * z), r[4] = 1 - 2 * (x * x + z * z), r[7] = 2 * (y * z - w * x);
-    r[2] = 2 * (x * z - w * y), r[5] = 2 * (y * z + w * x), r[8] = 1 - 2 * (x * x + y * y);
-    return angle_between(r, e);
+    const double q[4] = { q14[0] / 16384.0, q14[1] / 16384.0, q14[2] / 16384.0, q14[3] / 16384.0 };
+    double r[9];
+    ref64_from_quat(q, r);
+    return ref64_angle_rad(r, e);
 }
 
 /* ---- cases ---- */
@@ -299,9 +236,9 @@ static void single_axis_cases(void)
             phi[i] = cases[c].rate_q8[i] / 256.0 * k_exact(&s);
             total[i] = phi[i] * cases[c].n;
         }
-        rodrigues(total, r); /* constant axis: the closed form is one rotation */
+        ref64_rodrigues(total, r); /* constant axis: the closed form is one rotation */
         fixed_to_double(&t, e);
-        err = angle_between(e, r);
+        err = ref64_angle_rad(e, r);
         orth = ortho_error(e);
         tracker_get_quat_q14(&t, q14);
         qerr = quat_angle_to(q14, r);
@@ -337,7 +274,7 @@ static void walk_case(void)
 
     gait_init(7u);
     tracker_init(&t, &tracker_default_settings);
-    mat_identity(ref);
+    ref64_identity(ref);
     for (i = 0; i < n; i++) {
         int16_t gyro[3], accel[3];
         int32_t rate_q8[3];
@@ -351,7 +288,7 @@ static void walk_case(void)
         tracker_update(&t, rate_q8);
         ref_step(ref, rate_q8, k);
         fixed_to_double(&t, e);
-        max_err = fmax(max_err, angle_between(e, ref));
+        max_err = fmax(max_err, ref64_angle_rad(e, ref));
         max_orth = fmax(max_orth, ortho_error(e));
         if (i % 10 == 0) {
             q14_t q14[4];
@@ -360,8 +297,8 @@ static void walk_case(void)
             w_negative += q14[0] < 0;
         }
     }
-    mat_identity(e);
-    end_angle = angle_between(ref, e);
+    ref64_identity(e);
+    end_angle = ref64_angle_rad(ref, e);
     printf("measured: 60 s walk vs f64: max error %.3g deg, max |E^T E - I| %.3g, quaternion %.3g deg, "
            "sagittal peak %.2f rad/s, final attitude %.1f deg from the start\n",
            max_err * DEG, max_orth, max_qerr * DEG, peak_rate, end_angle * DEG);
@@ -381,8 +318,8 @@ static void walk_case(void)
 
     tracker_reset(&t);
     fixed_to_double(&t, e);
-    mat_identity(ref);
-    check(angle_between(e, ref) == 0.0 && t.e123_q30[0] == Q30_ONE, "tracker_reset returns E123 to the identity",
+    ref64_identity(ref);
+    check(ref64_angle_rad(e, ref) == 0.0 && t.e123_q30[0] == Q30_ONE, "tracker_reset returns E123 to the identity",
           "e1x %ld", (long)t.e123_q30[0]);
 }
 
@@ -401,9 +338,9 @@ static void reversal_case(void)
         tracker_update(&t, back);
     }
     fixed_to_double(&t, e);
-    mat_identity(id);
-    check(angle_between(e, id) < 1e-6, "turning about an axis and back returns to the start (1e-6 rad)",
-          "%.3g rad", angle_between(e, id));
+    ref64_identity(id);
+    check(ref64_angle_rad(e, id) < 1e-6, "turning about an axis and back returns to the start (1e-6 rad)",
+          "%.3g rad", ref64_angle_rad(e, id));
 }
 
 int main(void)

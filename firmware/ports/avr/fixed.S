@@ -68,6 +68,25 @@
     sbc  r8, r8
 .endm
 
+/* c1:c0 += r1:r0 (the last MUL), carry rippled through tail */
+.macro ADD_MUL c0, c1, tail:vararg
+    add  \c0, r0
+    adc  \c1, r1
+  .ifnb \tail
+  .irp b, \tail
+    adc  \b, ZERO
+  .endr
+  .endif
+.endm
+
+/* a signed shift right by one of the bytes hi, lo... (most significant first) */
+.macro ASR1 hi, lo:vararg
+    asr  \hi
+  .irp b, \lo
+    ror  \b
+  .endr
+.endm
+
     .section .text.fixed_avr, "ax", @progbits
 
 /* acc += A * B. Clobbers r0, r1, r8, r26, r27, r30, r31. (Global only so
@@ -119,19 +138,6 @@ row0:
     sbc  r25, r13
     ret
 
-/* A = -A (two's complement; INT32_MIN stays, as the C does mod 2^32) */
-.macro NEG_A
-    com  r10
-    com  r11
-    com  r12
-    com  r13
-    sec
-    adc  r10, ZERO
-    adc  r11, ZERO
-    adc  r12, ZERO
-    adc  r13, ZERO
-.endm
-
 .macro SAVE_MAC
     push r8
     push r9
@@ -159,13 +165,18 @@ row0:
     clr  r1
 .endm
 
-/* acc = 2^(s - 1), the rounding half of a shift by s (25 <= s <= 32) */
-.macro ACC_HALF s
+/* acc = 0 */
+.macro ACC_ZERO
     clr  r18
     clr  r19
     movw r20, r18
     movw r22, r18
     movw r24, r18
+.endm
+
+/* acc = 2^(s - 1), the rounding half of a shift by s (25 <= s <= 32) */
+.macro ACC_HALF s
+    ACC_ZERO
     ldi  r21, 1 << (\s - 25)
 .endm
 
@@ -285,14 +296,6 @@ qm_out:
     \op2 r17, r31
 .endm
 
-.macro ACC_ZERO
-    clr  r18
-    clr  r19
-    movw r20, r18
-    movw r22, r18
-    movw r24, r18
-.endm
-
 /* qm_slot[k] <- acc; acc <- qm_slot[k]; acc (+|-)= qm_slot[k] */
 .macro SLOT_STORE k
   .irp b, 0, 1, 2, 3, 4, 5, 6, 7
@@ -313,29 +316,19 @@ qm_out:
   .endr
 .endm
 
-/* r25:r22 = the rounded Q29 of acc (S5's rounding included) */
-.macro ROUND29
-  .rept 3
-    lsl  r21
-    rol  r22
-    rol  r23
-    rol  r24
-    rol  r25
-  .endr
-.endm
-
-/* qm_out <- the rounded acc (component k, kept for later) */
+/* qm_out <- the rounded Q29 of acc (S5's rounding included: component k,
+ * kept for later) */
 .macro OUT k
-    ROUND29
+    ACC_SHR 29
     sts  qm_out, r22
     sts  qm_out + 1, r23
     sts  qm_out + 2, r24
     sts  qm_out + 3, r25
 .endm
 
-/* q[k] += the rounded acc */
+/* q[k] += the rounded Q29 of acc */
 .macro OUT_Q k
-    ROUND29
+    ACC_SHR 29
     LDD4 r18, r19, r20, r21, Y, 4*\k
     add  r18, r22
     adc  r19, r23
@@ -389,14 +382,7 @@ qm_body:
     DSUM 1, 2, sub, sbc         /* S5 = (C + (z - x)(D1 - D2)) / 2 */
     QSUM 3, 1, sub, sbc
     rcall mac64
-    asr  r25
-    ror  r24
-    ror  r23
-    ror  r22
-    ror  r21
-    ror  r20
-    ror  r19
-    ror  r18
+    ASR1 r25, r24, r23, r22, r21, r20, r19, r18
     subi r21, 0xF0              /* + 2^28: every output's rounding */
     sbci r22, 0xFF
     sbci r23, 0xFF
@@ -452,11 +438,7 @@ quat_unit_fix_q30:
 /* its work: r3:r2 = q, ZERO = 0, result in r25:r22; clobbers r0 r1 r8 r10..r27
  * r30 r31 */
 uf_body:
-    clr  r18
-    clr  r19
-    movw r20, r18
-    movw r22, r18
-    movw r24, r18
+    ACC_ZERO
     .irp k, 0, 4, 8, 12
     movw r30, r2
     LDD4 r10, r11, r12, r13, Z, \k
@@ -492,22 +474,24 @@ uf_body:
  * b r19:r18; a product in r23:r20; sums in r27:r24 and r13:r10; zero r15. */
     .section .text.quat_e14, "ax", @progbits
 
-/* a x b (16 x 16 signed) -> r23:r20 */
+/* r23:r21 += s u (signed x unsigned 8 x 8) at byte 1, sign-extended: C
+ * (bit 15 of the product) is subtracted from byte 3 */
+.macro CROSS s, u
+    mulsu \s, \u
+    sbc  r23, r15
+    add  r21, r0
+    adc  r22, r1
+    adc  r23, r15
+.endm
+
+/* a x b (16 x 16 signed) -> r23:r20: high x high, low x low, the two crosses */
 .macro MUL16
     muls r17, r19
     movw r22, r0
     mul  r16, r18
     movw r20, r0
-    mulsu r17, r18
-    sbc  r23, r15
-    add  r21, r0
-    adc  r22, r1
-    adc  r23, r15
-    mulsu r19, r16
-    sbc  r23, r15
-    add  r21, r0
-    adc  r22, r1
-    adc  r23, r15
+    CROSS r17, r18
+    CROSS r19, r16
 .endm
 
 /* dst (4 regs) (op)= r23:r20 */
@@ -773,20 +757,12 @@ tracker_step:
     neg  r11
     sbc  r12, ZERO
 3:  mul  r11, r11               /* c2 += r12:r11 squared */
-    add  r4, r0
-    adc  r5, r1
-    adc  r6, ZERO
-    adc  r7, ZERO
+    ADD_MUL r4, r5, r6, r7
     mul  r12, r12
-    add  r6, r0
-    adc  r7, r1
-    mul  r11, r12
-    add  r5, r0
-    adc  r6, r1
-    adc  r7, ZERO
-    add  r5, r0
-    adc  r6, r1
-    adc  r7, ZERO
+    ADD_MUL r6, r7
+    mul  r11, r12               /* the cross term, twice */
+    ADD_MUL r5, r6, r7
+    ADD_MUL r5, r6, r7
     .endr
 
     /* x2 = round((c2 >> 1) k2 / 2^33) */
@@ -800,10 +776,7 @@ tracker_step:
     ACC_ZERO
     ldi  r22, 1                 /* 2^32 */
     rcall mac64
-    asr  r25
-    ror  r24
-    ror  r23
-    ror  r22
+    ASR1 r25, r24, r23, r22
     STS4 td_x2, r22, r23, r24, r25
 
     /* versine: x2 / 2 rounded while x2 <= versine_upto[0], else the series */
@@ -817,10 +790,7 @@ tracker_step:
     sbci r23, 0xFF
     sbci r24, 0xFF
     sbci r25, 0xFF
-    asr  r25
-    ror  r24
-    ror  r23
-    ror  r22
+    ASR1 r25, r24, r23, r22
     rjmp 10f
 9:  SERIES_TABLES tracker_versine_q30, tracker_versine_upto_q30
     rcall td_series
@@ -838,10 +808,7 @@ tracker_step:
     mov  r26, r18
     andi r26, 1
     STD4 Y, TRK_REM, r26, ZERO, ZERO, ZERO
-    asr  r21
-    ror  r20
-    ror  r19
-    ror  r18
+    ASR1 r21, r20, r19, r18
     STS4 td_d, r18, r19, r20, r21
 
     /* the sinc deficit sd; B = ks = k - round(sd k / 2^30) */
@@ -870,11 +837,7 @@ tracker_step:
     andi r26, 7
     STD4 Y, TRK_REM + \i, r18, r19, r20, r26
     .rept 3
-    asr  r25
-    ror  r24
-    ror  r23
-    ror  r22
-    ror  r21
+    ASR1 r25, r24, r23, r22, r21
     .endr
     STS4 td_d + \i, r21, r22, r23, r24
     .endr
