@@ -6,6 +6,7 @@
 //! - [`attitude`]: E123 / quaternion types, the paper's Rodrigues step, re-orthonormalisation, registration.
 //! - [`rest`]: rest detection and gyro-bias estimates (first rest, every rest, offline interpolation).
 //! - [`reconstruct`]: gyro-only and 6-axis reconstruction; streaming is the primitive, batch is a thin loop.
+//! - [`gait`]: rests, walking bouts and turns; steps, shank twist, swing, stride; two bouts compared.
 //!
 //! The library knows nothing of JavaScript. Every `#[wasm_bindgen]` export lives in
 //! `wasm.rs`, which is compiled only for `wasm32` targets.
@@ -15,6 +16,7 @@
 pub mod attitude;
 pub mod cobs;
 pub mod crc16;
+pub mod gait;
 pub mod protocol;
 pub mod reconstruct;
 pub mod rest;

@@ -489,3 +489,36 @@ impl StreamReconstructor {
         self.recon = Reconstructor::new(*self.recon.params());
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Gait analysis (web/src/gyro/gait.ts)
+
+/// Gait analysis of a whole session ([`crate::gait::analyse`]). `time_s`: n times (s); `gyro`: 3n
+/// rates (rad/s); `accel`: 3n specific forces (m/s²) or empty; `long_axis`: 3 values (sensor frame,
+/// up the shank) or empty to estimate it; `compare`: 2 bout indices or empty (the first two).
+/// Returns the result as JSON (the field names of `GaitResult` in gait.ts). Errors: wrong lengths,
+/// a bad sample (`gait: sample N: …`), a bad long axis or compare.
+#[wasm_bindgen(js_name = analyseGait)]
+pub fn analyse_gait(
+    time_s: &[f64],
+    gyro: &[f64],
+    accel: &[f64],
+    long_axis: &[f64],
+    compare: &[f64],
+) -> Result<String, JsError> {
+    use crate::gait::{analyse, GaitInput, GaitParams};
+    let long_axis = match long_axis {
+        [] => None,
+        [x, y, z] => Some([*x, *y, *z]),
+        _ => return Err(JsError::new("gait: longAxis must be 3 numbers (x, y, z)")),
+    };
+    let compare = match compare {
+        [] => None,
+        [a, b] if *a >= 0.0 && *b >= 0.0 && a.fract() == 0.0 && b.fract() == 0.0 => Some((*a as usize, *b as usize)),
+        _ => return Err(JsError::new("gait: compare must be 2 bout indices (whole numbers >= 0)")),
+    };
+    let input =
+        GaitInput { t_s: time_s, gyro_rad_s: gyro, accel_m_s2: if accel.is_empty() { None } else { Some(accel) } };
+    let params = GaitParams { long_axis, compare, ..GaitParams::default() };
+    analyse(&params, &input).map(|r| r.to_json()).map_err(|e| JsError::new(&e.to_string()))
+}

@@ -3,6 +3,7 @@
 /// <reference path="./assets.d.ts" />
 import init, {
   initSync,
+  analyseGait as coreAnalyseGait,
   reconstruct as coreReconstruct,
   registerSeries as coreRegisterSeries,
   relativeAttitude as coreRelativeAttitude,
@@ -11,7 +12,7 @@ import init, {
   type InitOutput,
 } from './wasm/pitatto_core.js';
 
-export { StreamDecoder, StreamReconstructor, coreReconstruct, coreRegisterSeries, coreRelativeAttitude };
+export { StreamDecoder, StreamReconstructor, coreReconstruct, coreRegisterSeries, coreRelativeAttitude, coreAnalyseGait };
 
 let _core: InitOutput | null = null;
 let _loading: Promise<void> | null = null;

@@ -1,0 +1,204 @@
+//! Swings from the sagittal rate, and their grouping into walking bouts.
+//!
+//! The sagittal rate (gyro . sagittal axis, forward swing positive) has one tall peak per stride of the
+//! instrumented leg, in mid-swing (Aminian et al. 2002; Salarian et al. 2004):
+//! - mid-swing: the maximum of a run above `swing_peak_min_rad_s` (peaks closer than 0.35 s are one swing);
+//! - toe-off: the minimum in the 0.7 s before it (not before the previous heel strike);
+//! - heel strike: the first local minimum below zero after it, within 0.7 s.
+//!
+//! Events are found on a centred moving average of +- `smooth_half_s` (in whole samples at the mean rate).
+//!
+//! A swing without a toe-off or heel strike (the session starts or ends mid-step) is left out, with a finding.
+//! Swings less than `stride_max_s` apart, with no rest between, form a group; a group is a walking bout when it has
+//! at least `bout_min_steps` swings, its median stride is at least `running_stride_max_s` (else: running) and its
+//! stride times vary by less than 35 % (coefficient of variation).
+use super::{gyro, Dec, GaitInput, GaitParams};
+use crate::attitude::{dot, Vec3};
+use core::ops::Range;
+
+/// The sagittal rate, rad/s: raw (for integrals) and smoothed (for event detection).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sagittal {
+    /// gyro . sagittal axis, per sample.
+    pub raw: Vec<f64>,
+    /// Centred moving average of `raw` over +- `smooth_half_s` (whole samples at the mean interval).
+    pub smooth: Vec<f64>,
+}
+
+/// One swing: sample indices of toe-off, mid-swing and heel strike (to < ms < hs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Swing {
+    /// Toe-off.
+    pub to: usize,
+    /// Mid-swing.
+    pub ms: usize,
+    /// Heel strike.
+    pub hs: usize,
+}
+
+/// The sagittal rate of every sample, raw and smoothed (two buffers of n, one running sum).
+pub fn sagittal_rate(p: &GaitParams, input: &GaitInput, sagittal_axis: Vec3) -> Sagittal {
+    let t = input.t_s;
+    let n = t.len();
+    let raw: Vec<f64> = (0..n).map(|k| dot(gyro(input, k), sagittal_axis)).collect();
+    // a window of whole samples from the mean interval (times compared as floats would make it jitter)
+    let dt = if n > 1 { (t[n - 1] - t[0]) / (n - 1) as f64 } else { 1.0 };
+    let half = if dt > 0.0 { (p.smooth_half_s / dt).round().clamp(0.0, 64.0) as usize } else { 0 };
+    let mut smooth = vec![0.0; n];
+    let mut sum: f64 = raw[..half.min(n)].iter().sum();
+    for k in 0..n {
+        if k + half < n {
+            sum += raw[k + half];
+        }
+        if k > half {
+            sum -= raw[k - half - 1];
+        }
+        let count = (k + half).min(n - 1) + 1 - k.saturating_sub(half);
+        smooth[k] = sum / count as f64;
+    }
+    Sagittal { raw, smooth }
+}
+
+fn in_any(rests: &[Range<usize>], a: usize, b: usize) -> bool {
+    rests.iter().any(|r| r.start < b && r.end > a)
+}
+
+/// Finds the complete swings in time order. Findings: a swing cut by the start or end of the session.
+pub fn detect(p: &GaitParams, t: &[f64], ws: &[f64], rests: &[Range<usize>], findings: &mut Vec<String>) -> Vec<Swing> {
+    let n = t.len();
+    let thr = p.swing_peak_min_rad_s;
+    // mid-swing peaks
+    let mut peaks: Vec<usize> = Vec::new();
+    let mut k = 0;
+    while k < n {
+        if ws[k] <= thr {
+            k += 1;
+            continue;
+        }
+        let mut best = k;
+        while k < n && ws[k] > thr {
+            if ws[k] > ws[best] {
+                best = k;
+            }
+            k += 1;
+        }
+        match peaks.last_mut() {
+            Some(last) if t[best] - t[*last] < 0.35 => {
+                if ws[best] > ws[*last] {
+                    *last = best;
+                }
+            }
+            _ => peaks.push(best),
+        }
+    }
+    let mut swings = Vec::with_capacity(peaks.len());
+    let (mut cut_start, mut cut_end) = (false, None::<f64>);
+    let mut floor = 0usize; // toe-off search starts here: after the previous heel strike
+    for (i, &pk) in peaks.iter().enumerate() {
+        let mut lower = t[..pk].partition_point(|&x| x < t[pk] - 0.7).max(floor);
+        if rests.iter().any(|r| r.start < pk && r.end > lower) {
+            // a toe-off does not lie inside a rest: start after the last rest before the peak
+            lower = rests.iter().filter(|r| r.end <= pk).map(|r| r.end).max().unwrap_or(lower).max(lower);
+        }
+        let to = (lower..pk).min_by(|&a, &b| ws[a].total_cmp(&ws[b])).unwrap_or(pk);
+        if to == pk || (to == 0 && t[pk] - t[0] < 0.7) {
+            // no minimum before the peak, or the window is cut by the start of the session
+            cut_start = true;
+            continue;
+        }
+        let next = peaks.get(i + 1).copied().unwrap_or(n);
+        let mut j = pk;
+        while j + 1 < next && ws[j] >= 0.0 && t[j] - t[pk] <= 0.7 {
+            j += 1;
+        }
+        while j + 1 < next && ws[j + 1] <= ws[j] && t[j] - t[pk] <= 0.7 {
+            j += 1;
+        }
+        let local_min = j + 1 < n && ws[j + 1] > ws[j];
+        if ws[j] >= 0.0 || !local_min || t[j] - t[pk] > 0.7 {
+            if j + 1 >= n {
+                cut_end = Some(t[pk]);
+            }
+            continue;
+        }
+        swings.push(Swing { to, ms: pk, hs: j });
+        floor = j;
+    }
+    if cut_start {
+        findings.push("the session starts mid-step: that step is left out".to_string());
+    }
+    if let Some(at) = cut_end {
+        findings.push(format!("the session ends mid-step (swing at {} s): that step is left out", Dec(at, 2)));
+    }
+    swings
+}
+
+/// Groups swings into walking bouts: ranges into `swings`. Findings: groups too short, running, irregular.
+pub fn group(
+    p: &GaitParams,
+    t: &[f64],
+    swings: &[Swing],
+    rests: &[Range<usize>],
+    findings: &mut Vec<String>,
+) -> Vec<Range<usize>> {
+    let mut bouts = Vec::new();
+    let mut start = 0;
+    let mut strides: Vec<f64> = Vec::new();
+    for i in 1..=swings.len() {
+        let split = i == swings.len() || {
+            let (a, b) = (swings[i - 1], swings[i]);
+            t[b.ms] - t[a.ms] > p.stride_max_s || in_any(rests, a.hs, b.to + 1)
+        };
+        if !split {
+            continue;
+        }
+        let g = &swings[start..i];
+        let range = start..i;
+        start = i;
+        if g.len() < 2 {
+            continue;
+        }
+        let (a_s, b_s) = (Dec(t[g[0].to], 1), Dec(t[g[g.len() - 1].hs], 1));
+        if g.len() < p.bout_min_steps {
+            findings.push(format!(
+                "{} steps at {a_s}-{b_s} s: too few for a walking bout (at least {})",
+                g.len(),
+                p.bout_min_steps
+            ));
+            continue;
+        }
+        strides.clear();
+        strides.extend(g.windows(2).map(|w| t[w[1].to] - t[w[0].to]));
+        let mean = strides.iter().sum::<f64>() / strides.len() as f64;
+        let var = strides.iter().map(|s| (s - mean) * (s - mean)).sum::<f64>() / strides.len() as f64;
+        insertion_sort(&mut strides); // a few dozen values; keeps the std sort out of the WASM build
+        let median = strides[strides.len() / 2];
+        if median < p.running_stride_max_s {
+            findings.push(format!(
+                "the stretch at {a_s}-{b_s} s looks like running (median stride {} s, under {} s): \
+                 only walking is analysed",
+                Dec(median, 2),
+                Dec(p.running_stride_max_s, 2)
+            ));
+            continue;
+        }
+        if var.sqrt() > 0.35 * mean {
+            findings.push(format!(
+                "the stretch at {a_s}-{b_s} s is too irregular to be walking (stride times vary by more than 35 %)"
+            ));
+            continue;
+        }
+        bouts.push(range);
+    }
+    bouts
+}
+
+fn insertion_sort(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1] > v[j] {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
