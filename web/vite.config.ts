@@ -5,6 +5,8 @@
 import { spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { defineConfig, type Plugin } from 'vite';
+// the service worker (dist/sw.js: offline after the first visit), H6b
+import { serviceWorker } from './tools/service-worker.mjs';
 
 const root = fileURLToPath(new URL('.', import.meta.url));
 
@@ -24,7 +26,7 @@ export default defineConfig({
   // relative asset URLs: the built page also works from a sub-path (e.g. a project's GitHub Pages)
   base: './',
   publicDir: 'public',
-  plugins: [demoDevice()],
+  plugins: [demoDevice(), serviceWorker()],
   worker: { format: 'es' },
   build: {
     outDir: 'dist',

@@ -1,0 +1,92 @@
+// The browser part of `npm run bench -- sessions`, on the production build in headless Debian
+// Chromium:
+//   (a) recording: one hour at 100 Hz fed to the page's real SessionRecorder faster than real time
+//       (window.__pitatto.benchRecorder, app/library/benchRecorder.ts: synthetic samples, a
+//       throwaway database), one 1 s chunk per macrotask: samples stored against fed, gaps and
+//       discontinuities in what was stored, and main-thread work per chunk (the appends and the
+//       write they start, then the transaction callbacks) beside the target (<= 2 ms);
+//   (b) opening a share link to the first frame drawn (bench/share-open.ts, H6c).
+// Prints tables beside the targets; asserts nothing.
+//   (in web/) node --import tsx bench/sessions-page.ts [--seconds 3600] [--runs 7] [--dist DIR] [--no-build]
+/// <reference lib="dom" />
+import { spawnSync } from 'node:child_process';
+import { createServer, type Server } from 'node:http';
+import { existsSync, readFileSync, statSync } from 'node:fs';
+import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import type { AddressInfo } from 'node:net';
+import { chromium } from '@playwright/test';
+import config from '../playwright.config.ts';
+import type {} from '../src/app/testHook.ts';
+import type { RecorderBenchResult } from '../src/app/library/types.ts';
+import { benchShareOpen, printShareOpen } from './share-open.ts';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const web = resolve(here, '..');
+/** The issue's target: main-thread work per chunk while recording. */
+export const CHUNK_TARGET_MS = 2;
+
+const TYPES: Record<string, string> = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.svg': 'image/svg+xml',
+  '.png': 'image/png',
+  '.webmanifest': 'application/manifest+json',
+};
+
+/** A static server of `dist` on a free port of 127.0.0.1. */
+function serve(dist: string): Promise<Server> {
+  const server = createServer((req, res) => {
+    let file = normalize(join(dist, decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)));
+    if (!file.startsWith(dist)) return void res.writeHead(403).end();
+    if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
+    if (!existsSync(file)) return void res.writeHead(404).end();
+    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+    res.end(readFileSync(file));
+  });
+  return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server)));
+}
+
+/** Records `seconds` at 100 Hz in the page through the real recorder; see app/library/benchRecorder.ts. */
+export async function benchRecording(dist: string, seconds = 3600): Promise<RecorderBenchResult & { browser: string }> {
+  const server = await serve(resolve(dist));
+  const launch = config.use?.launchOptions ?? {};
+  const browser = await chromium.launch({ executablePath: launch.executablePath ?? '/usr/bin/chromium', args: launch.args });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await page.goto(`http://127.0.0.1:${(server.address() as AddressInfo).port}/`);
+    await page.waitForFunction(() => window.__pitatto?.ready === true, null, { timeout: 30_000 });
+    const r = await page.evaluate((s) => window.__pitatto!.benchRecorder({ seconds: s, rate_hz: 100 }), seconds);
+    return { ...r, browser: browser.version() };
+  } finally {
+    await browser.close();
+    server.close();
+  }
+}
+
+export function printRecording(r: RecorderBenchResult & { browser: string }): void {
+  const f = (x: number, d = 3) => x.toFixed(d).padStart(8);
+  console.log(`\nRecording into IndexedDB: ${r.seconds} s at ${r.rate_hz} Hz through the page's SessionRecorder, faster than real time (headless Chromium ${r.browser})`);
+  console.log(`  fed ${r.fed} samples, stored ${r.stored} (${r.fed - r.stored} dropped), ${r.discontinuities} discontinuities, ${r.gaps} gaps; target: none dropped`);
+  console.log(`  ${r.chunks} chunks of 1 s, ${(r.bytes / 1048576).toFixed(1)} MB of samples; ${r.wall_s.toFixed(1)} s wall (${(r.seconds / r.wall_s).toFixed(0)}× real time); load back ${r.load_ms.toFixed(0)} ms`);
+  console.log('  main thread per chunk, ms          p50       p95       max   target');
+  console.log(`  appends + write started        ${f(r.sync_ms.p50)}  ${f(r.sync_ms.p95)}  ${f(r.sync_ms.max)}   <= ${CHUNK_TARGET_MS}`);
+  console.log(`  transaction callbacks (mean)   ${f(r.callbacks_ms.mean)}         -  ${f(r.callbacks_ms.max)}   <= ${CHUNK_TARGET_MS}`);
+  console.log(`  sum (p95 + mean)               ${f(r.sync_ms.p95 + r.callbacks_ms.mean)}`);
+}
+
+if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
+  const arg = (name: string) => {
+    const i = process.argv.indexOf(name);
+    return i > 0 ? process.argv[i + 1] : undefined;
+  };
+  const dist = resolve(web, arg('--dist') ?? 'dist');
+  if (!process.argv.includes('--no-build')) {
+    const b = spawnSync(process.execPath, [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'error', '--outDir', dist], { cwd: web, stdio: 'inherit' });
+    if (b.status !== 0) throw new Error('[sessions-page] vite build failed');
+  }
+  printRecording(await benchRecording(dist, Number(arg('--seconds') ?? 3600)));
+  printShareOpen(await benchShareOpen(dist, Number(arg('--runs') ?? 7)));
+}
