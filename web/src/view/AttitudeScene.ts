@@ -66,6 +66,10 @@ export class AttitudeScene {
   private readonly controls: OrbitControls;
   private readonly body = new Group();
   private readonly arrows: AxisArrow[] = [];
+  /** A second attitude drawn as see-through arrows (e.g. a reconstruction beside the device's); hidden by default. */
+  private readonly ghost = new Group();
+  private readonly ghostE123 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+  private ghostDirty = false;
   private readonly leg = new LegModel();
   private readonly reference = new ReferenceAxes(0.42);
   private readonly grid = new GridHelper(2, 20, 0xaab3bf, 0xd9dee5);
@@ -111,7 +115,7 @@ export class AttitudeScene {
     // reference frame -> world: x -> +Y, y -> +Z, z -> +X (a proper rotation)
     const frame = new Group();
     frame.quaternion.setFromRotationMatrix(_m.set(0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1));
-    frame.add(this.reference, this.body);
+    frame.add(this.reference, this.body, this.ghost);
     this.scene.add(frame);
 
     const labels = ['e1', 'e2', 'e3'];
@@ -128,6 +132,20 @@ export class AttitudeScene {
       this.body.add(arrow);
     }
     this.body.add(this.leg);
+    for (let axis = 0; axis < 3; axis++) {
+      const arrow = new AxisArrow({
+        direction: new Vector3().setComponent(axis, 1),
+        length_m: ARROW_LENGTH_M * 1.12,
+        color: AXIS_COLORS[axis],
+        labelColor: AXIS_COLORS[axis],
+        label: `${labels[axis]}′`,
+        radius_m: 0.004,
+        opacity: 0.4,
+      });
+      this.arrows.push(arrow);
+      this.ghost.add(arrow);
+    }
+    this.ghost.visible = false;
 
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.enableDamping = true;
@@ -156,6 +174,26 @@ export class AttitudeScene {
     }
     if (!changed) return;
     for (let i = 0; i < 9; i++) this.e123[i] = e123[i];
+    this.attitudeDirty = true;
+    this.requestRender();
+  }
+
+  /**
+   * Shows a second attitude as see-through arrows labelled e1′ e2′ e3′ (same layout as
+   * setAttitude), or hides them with null. Copied; non-finite input is ignored.
+   */
+  setGhostAttitude(e123: ArrayLike<number> | null): void {
+    if (e123 === null) {
+      if (this.ghost.visible) {
+        this.ghost.visible = false;
+        this.requestRender();
+      }
+      return;
+    }
+    for (let i = 0; i < 9; i++) if (!Number.isFinite(e123[i])) return;
+    for (let i = 0; i < 9; i++) this.ghostE123[i] = e123[i];
+    this.ghost.visible = true;
+    this.ghostDirty = true;
     this.attitudeDirty = true;
     this.requestRender();
   }
@@ -224,6 +262,12 @@ export class AttitudeScene {
       _m.set(e[0], e[3], e[6], 0, e[1], e[4], e[7], 0, e[2], e[5], e[8], 0, 0, 0, 0, 1);
       _q.setFromRotationMatrix(_m).normalize();
       this.body.quaternion.copy(_q);
+      if (this.ghostDirty) {
+        const g = this.ghostE123;
+        _m.set(g[0], g[3], g[6], 0, g[1], g[4], g[7], 0, g[2], g[5], g[8], 0, 0, 0, 0, 1);
+        this.ghost.quaternion.setFromRotationMatrix(_m).normalize();
+        this.ghostDirty = false;
+      }
       this.attitudeDirty = false;
     }
     this.renderer.render(this.scene, this.camera);

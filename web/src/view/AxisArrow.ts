@@ -13,6 +13,8 @@ export interface AxisArrowSettings {
   label: string;
   /** Shaft radius; the head is 2.6 times wider. */
   radius_m: number;
+  /** Below 1: a see-through arrow (a second, "ghost" attitude beside the main one). Default 1. */
+  opacity?: number;
 }
 
 /** A solid arrow from the parent's origin along a fixed direction, with a label past its tip. */
@@ -23,7 +25,8 @@ export class AxisArrow extends Group {
     super();
     const headLength_m = Math.min(0.06, s.length_m * 0.22);
     const shaftLength_m = s.length_m - headLength_m;
-    const material = new MeshStandardMaterial({ color: s.color, roughness: 0.45, metalness: 0.05 });
+    const opacity = s.opacity ?? 1;
+    const material = new MeshStandardMaterial({ color: s.color, roughness: 0.45, metalness: 0.05, transparent: opacity < 1, opacity, depthWrite: opacity >= 1 });
 
     // built along +Y, then the whole group is turned onto the direction
     const shaftGeometry = new CylinderGeometry(s.radius_m, s.radius_m, shaftLength_m, 16);

@@ -1,0 +1,3 @@
+// Replay of stored sessions in the main view, share links and their QR codes (the page's side).
+export { ReplayUi, shareHashFragment, sessionFromShareFragment, type ReplayPageHost } from './ReplayUi.ts';
+export { ReplayController, REPLAY_SPEEDS, type ReplayHost, type ReplaySnapshot, type ReplayView } from './ReplayController.ts';
