@@ -8,27 +8,12 @@
 //
 // Bytes are forwarded as they come, one binary message per chunk; nothing is decoded except, for
 // --sim, to pace pitatto-sim's output by its sample timestamps (it writes as fast as it can).
-import { spawn, type ChildProcess } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { WebSocketServer, type WebSocket } from 'ws';
-import { FrameStream, loadCoreSync } from '../src/gyro/index.ts';
-
-const here = dirname(fileURLToPath(import.meta.url));
-const SIM = join(here, '..', '..', 'firmware', 'build', 'pitatto-sim');
-const CORE_WASM = join(here, '..', 'src', 'gyro', 'wasm', 'pitatto_core_bg.wasm');
+import { SIM_SCENARIOS, startSource, type SourceOptions } from './source.ts';
 
 /** A page that lags this far behind (bytes queued in its socket) is dropped rather than buffered forever. */
 const MAX_BUFFERED_BYTES = 1 << 20;
-/** How often the sim pacer releases due bytes, ms. */
-const PACE_TICK_MS = 10;
-/** Queue size at which the sim's pipe is paused, bytes. */
-const PACE_HIGH_WATER = 1 << 16;
-/** Seconds of simulation asked of pitatto-sim: endless, in practice (11.5 days). */
-const SIM_SECONDS = 1e6;
-/** After the serial port closes, try to reopen it this often, ms. */
-const REOPEN_MS = 1000;
 
 const USAGE = `usage: npm run bridge -- (--serial PATH [--baud N] | --sim [--scenario NAME] [--seed S]) [--port N] [--host H]
 
@@ -43,12 +28,7 @@ Open the page, choose Source: Bridge and Connect.
   --host H        address to listen on (default 127.0.0.1: this machine only)
 `;
 
-export interface BridgeOptions {
-  serial: string | null;
-  baud_bps: number;
-  sim: boolean;
-  scenario: string;
-  seed: number;
+export interface BridgeOptions extends SourceOptions {
   port: number;
   host: string;
 }
@@ -81,7 +61,7 @@ export function parseArgs(argv: string[]): BridgeOptions {
     }
   }
   if ((o.serial === null) === !o.sim) throw new UsageError('give exactly one of --serial PATH or --sim');
-  if (!['standstill', 'walk-normal', 'walk-twist'].includes(o.scenario)) throw new UsageError(`--scenario: unknown '${o.scenario}'`);
+  if (!SIM_SCENARIOS.includes(o.scenario)) throw new UsageError(`--scenario: unknown '${o.scenario}'`);
   return o;
 }
 
@@ -100,150 +80,6 @@ function broadcast(server: WebSocketServer, chunk: Uint8Array): void {
     }
     client.send(chunk, { binary: true });
   }
-}
-
-/**
- * Releases pitatto-sim's bytes at the pace of their sample timestamps: bytes up to and including
- * each delimiter are one segment; a segment that decodes to a sample waits for its device time.
- */
-class SimPacer {
-  private readonly stream = new FrameStream();
-  private readonly queue: Uint8Array[] = [];
-  private queued = 0;
-  private partial: Uint8Array[] = [];
-  private start_ms = Number.NaN;
-  private t0_s = Number.NaN;
-  private timer: NodeJS.Timeout;
-  private segmentTime_s = Number.NaN;
-
-  constructor(
-    private readonly child: ChildProcess,
-    private readonly emit: (chunk: Uint8Array) => void,
-  ) {
-    child.stdout!.on('data', (data: Buffer) => this.take(new Uint8Array(data.buffer, data.byteOffset, data.byteLength)));
-    this.timer = setInterval(() => this.release(), PACE_TICK_MS);
-  }
-
-  stop(): void {
-    clearInterval(this.timer);
-    this.stream.dispose();
-  }
-
-  private take(bytes: Uint8Array): void {
-    let start = 0;
-    for (let i = 0; i < bytes.length; i++) {
-      if (bytes[i] !== 0) continue;
-      this.partial.push(bytes.subarray(start, i + 1));
-      const n = this.partial.reduce((k, p) => k + p.length, 0);
-      const seg = new Uint8Array(n);
-      let at = 0;
-      for (const p of this.partial) {
-        seg.set(p, at);
-        at += p.length;
-      }
-      this.partial = [];
-      this.queue.push(seg);
-      this.queued += seg.length;
-      start = i + 1;
-    }
-    if (start < bytes.length) this.partial.push(bytes.slice(start));
-    if (this.queued > PACE_HIGH_WATER) this.child.stdout!.pause();
-  }
-
-  /** Sends every queued segment that is due, in one chunk. */
-  private release(): void {
-    const now_ms = performance.now();
-    const due: Uint8Array[] = [];
-    while (this.queue.length > 0) {
-      const seg = this.queue[0];
-      this.segmentTime_s = Number.NaN;
-      // a fresh decode of the segment alone tells whether it is a sample, and its time
-      this.stream.push(seg, (f) => {
-        if (f.type === 'sample' || f.type === 'compact') this.segmentTime_s = f.t;
-      });
-      const t = this.segmentTime_s;
-      if (Number.isFinite(t)) {
-        if (Number.isNaN(this.start_ms)) {
-          this.start_ms = now_ms;
-          this.t0_s = t;
-        }
-        if ((t - this.t0_s) * 1000 > now_ms - this.start_ms) {
-          // not yet: decode it again next tick (the decoder's sequence check sees a repeat, harmless here)
-          this.stream.reset();
-          break;
-        }
-      }
-      due.push(seg);
-      this.queue.shift();
-      this.queued -= seg.length;
-    }
-    if (this.queued < PACE_HIGH_WATER / 2) this.child.stdout!.resume();
-    if (due.length === 0) return;
-    const out = new Uint8Array(due.reduce((n, s) => n + s.length, 0));
-    let at = 0;
-    for (const s of due) {
-      out.set(s, at);
-      at += s.length;
-    }
-    this.emit(out);
-  }
-}
-
-function startSim(o: BridgeOptions, emit: (chunk: Uint8Array) => void): () => void {
-  if (!existsSync(SIM)) throw new UsageError(`${SIM} is missing: build it with 'npm run sim -- --help' or 'make -C firmware sim'`);
-  loadCoreSync(readFileSync(CORE_WASM));
-  const child = spawn(SIM, ['--scenario', o.scenario, '--seed', String(o.seed), '--seconds', String(SIM_SECONDS)], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const pacer = new SimPacer(child, emit);
-  child.on('exit', (code, signal) => {
-    log(`pitatto-sim ended (${signal ?? `exit ${code}`})`);
-    pacer.stop();
-  });
-  log(`virtual sensor: pitatto-sim --scenario ${o.scenario} --seed ${o.seed}, paced in real time`);
-  return () => {
-    pacer.stop();
-    child.kill();
-  };
-}
-
-async function startSerial(o: BridgeOptions, server: WebSocketServer, emit: (chunk: Uint8Array) => void): Promise<() => void> {
-  const { SerialPort } = await import('serialport');
-  let port: InstanceType<typeof SerialPort> | null = null;
-  let stopped = false;
-  let retry: NodeJS.Timeout | null = null;
-  let warned = false;
-  const open = (): void => {
-    retry = null;
-    const p = new SerialPort({ path: o.serial!, baudRate: o.baud_bps, autoOpen: false });
-    p.open((err) => {
-      if (err) {
-        if (!warned) log(`cannot open ${o.serial}: ${err.message}; retrying every ${REOPEN_MS / 1000} s`);
-        warned = true;
-        if (!stopped) retry = setTimeout(open, REOPEN_MS);
-        return;
-      }
-      warned = false;
-      port = p;
-      log(`serial: ${o.serial} at ${o.baud_bps} baud`);
-      p.on('data', (data: Buffer) => emit(new Uint8Array(data.buffer, data.byteOffset, data.byteLength)));
-      p.on('close', () => {
-        port = null;
-        log(`serial: ${o.serial} closed`);
-        // the pages see the link end (their banner offers Reconnect); reopen when it comes back
-        for (const c of server.clients) c.close(1011, 'the serial port closed (unplugged?)');
-        if (!stopped) retry = setTimeout(open, REOPEN_MS);
-      });
-      p.on('error', (e) => log(`serial: ${e.message}`));
-    });
-  };
-  open();
-  server.on('connection', (socket) => {
-    if (!port) socket.close(1013, `the serial port ${o.serial} is not open`);
-  });
-  return () => {
-    stopped = true;
-    if (retry) clearTimeout(retry);
-    (port as InstanceType<typeof SerialPort> | null)?.close();
-  };
 }
 
 export async function main(argv: string[]): Promise<void> {
@@ -276,10 +112,22 @@ export async function main(argv: string[]): Promise<void> {
     log(`page connected from ${req.socket.remoteAddress} (${server.clients.size} open)`);
     socket.on('close', () => log(`page left (${server.clients.size} open)`));
   });
-  const emit = (chunk: Uint8Array): void => broadcast(server, chunk);
+  let sourceOpen = o.sim;
+  server.on('connection', (socket) => {
+    if (!sourceOpen) socket.close(1013, `the serial port ${o.serial} is not open`);
+  });
   let stop: () => void;
   try {
-    stop = o.sim ? startSim(o, emit) : await startSerial(o, server, emit);
+    stop = await startSource(o, {
+      chunk: (bytes) => broadcast(server, bytes),
+      opened: () => (sourceOpen = true),
+      ended: (detail) => {
+        sourceOpen = false;
+        // the pages see the link end (their banner offers Reconnect); a serial port is reopened when it comes back
+        for (const c of server.clients) c.close(1011, detail);
+      },
+      log,
+    });
   } catch (err) {
     process.stderr.write(`bridge: ${(err as Error).message}\n`);
     server.close();

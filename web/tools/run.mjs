@@ -64,6 +64,21 @@ const commands = {
     }),
     exec: ['node', '--import', pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href, join(web, 'server', 'bridge.ts')],
   },
+  room: {
+    // the page it serves, built once (npm run build rebuilds it)
+    setup: () => quietly(() => {
+      ensureWasm();
+      buildFirmwareHost();
+      if (!existsSync(join(web, 'dist', 'index.html'))) {
+        const r = run(join(web, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn', web], { capture: true });
+        if (r.status !== 0) {
+          process.stderr.write(r.stdout + r.stderr);
+          throw new SetupError('the page did not build (npm run build)');
+        }
+      }
+    }),
+    exec: ['node', '--import', pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href, join(web, 'server', 'room', 'main.ts')],
+  },
   build: {
     setup: () => quietly(() => {
       ensureApt(START_APT_PACKAGES);

@@ -8,3 +8,11 @@ export {
 export { WebSocketLink, BRIDGE_DEFAULT_URL, type WebSocketLike, type WebSocketFactory, type WebSocketLinkOptions } from './WebSocketLink.ts';
 export { DemoLink, type DemoLinkOptions } from './DemoLink.ts';
 export { DemoSensor, DEMO_RATE_HZ, DEMO_SCENARIOS, type DemoScenario, type DemoSettings } from './DemoSensor.ts';
+export { RoomLink, type RoomLinkEvents, type RoomLinkOptions, type RoomViewerState } from './RoomLink.ts';
+export { RoomPublisher, type RoomHandle, type RoomPublisherEvents, type RoomPublisherOptions, type RoomPublisherState } from './RoomPublisher.ts';
+export { ROOM_BACKOFF_MAX_MS, type RoomSocketFactory, type RoomSocketLike } from './RoomSocket.ts';
+export {
+  JOIN_CODE_ALPHABET, JOIN_CODE_LENGTH, ROOM_MAX_BINARY_BYTES, ROOM_MAX_COMMAND_BYTES, ROOM_MAX_TEXT_BYTES, ROOM_VIEW_PRESETS, ROOM_WS_PATH,
+  isToken, normaliseJoinCode, parseClientMessage, parseServerMessage, roomSocketUrl,
+  type RoomClientMessage, type RoomErrorCode, type RoomReplay, type RoomServerMessage, type RoomViewPreset,
+} from './roomProtocol.ts';
