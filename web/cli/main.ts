@@ -12,7 +12,10 @@ interface Command {
 /** Commands load on demand, so one command's dependencies never slow another. */
 const commands: Record<string, () => Promise<Command>> = {
   decode: () => import('./decode.ts'),
+  gait: () => import('./gait.ts'),
   reconstruct: () => import('./reconstruct.ts'),
+  share: () => import('./share.ts'),
+  unshare: () => import('./unshare.ts'),
 };
 
 async function usage(): Promise<string> {

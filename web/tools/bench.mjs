@@ -2,12 +2,16 @@
 //   accuracy [DIR]   reconstruction error on the BROAD trials, with plain integration and VQF side by side
 //   core             reconstruction throughput: WASM in Node, native Rust, plain TypeScript
 //   web              the page in headless Chromium on the production build: latency, main-thread work, initial JS
+//   room             the classroom room server under 10, 40, 100 WebSocket viewers on loopback, and a stalled one
+//   gait             gait analysis on the virtual sensor (seeds 1-20, twist 0-15 deg) against its truth; 10-minute speed
+//   sessions [DIR]   share links on the BROAD trials through cli share/unshare (size, error, QR fit, codec time);
+//                    then the page part (bench/sessions-page.ts: recording and link opening) when present
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { homedir, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { root, web, ensureNpm, ensureRust, buildWasm, SetupError } from './setup.mjs';
+import { root, web, ensureNpm, ensureRust, buildWasm, buildFirmwareHost, SetupError } from './setup.mjs';
 
 /** Where BROAD is looked for when no folder is given: beside the checkout, as on the team's machines. */
 const DEFAULT_BROAD = resolve(root, '..', 'shared', 'data', 'broad');
@@ -86,7 +90,40 @@ function firmware(args) {
   runOrFail('make', ['-s', '-C', join(root, 'firmware'), 'bench-avr', `BROAD=${resolve(dir)}`], 'the firmware bench');
 }
 
-const benches = { accuracy, core, web: webBench, firmware };
+function gait(args) {
+  ensureNpm();
+  ensureRust();
+  buildWasm();
+  buildFirmwareHost();
+  const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
+  runOrFail('node', ['--import', tsx, join(web, 'bench', 'gait.ts'), ...args], 'the gait bench', { cwd: web });
+}
+
+/** Node part (bench/sessions.ts, H6a), then the browser part (bench/sessions-page.ts) if it exists. */
+function sessions(args) {
+  const dir = args.find((a) => !a.startsWith('-')) ?? (existsSync(DEFAULT_BROAD) ? DEFAULT_BROAD : null);
+  if (!dir) throw new SetupError('name the folder of BROAD trials: npm run bench -- sessions DIR (see README.md for where to get BROAD)');
+  if (!existsSync(dir)) throw new SetupError(`no such folder: ${dir}`);
+  ensureNpm();
+  buildWasm();
+  const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
+  runOrFail('node', ['--import', tsx, join(web, 'bench', 'sessions.ts'), resolve(dir)], 'the sessions bench (share links)', { cwd: web });
+  const page = join(web, 'bench', 'sessions-page.ts');
+  if (existsSync(page)) runOrFail('node', ['--import', tsx, page, ...args.filter((a) => a !== dir)], 'the sessions bench (page)', { cwd: web });
+}
+
+function room(args) {
+  ensureNpm();
+  buildWasm();
+  runOrFail('make', ['-s', '-C', join(root, 'firmware'), 'sim'], 'the virtual sensor build');
+  if (!existsSync(join(web, 'dist', 'index.html'))) {
+    runOrFail('node', [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'warn'], 'vite build', { cwd: web });
+  }
+  const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
+  runOrFail('node', ['--import', tsx, join(web, 'bench', 'room.ts'), ...args], 'the room bench', { cwd: web });
+}
+
+const benches = { accuracy, core, web: webBench, firmware, room, gait, sessions };
 
 const [name, ...args] = process.argv.slice(2);
 if (!name || !Object.hasOwn(benches, name)) {

@@ -14,6 +14,12 @@ import { installViewControls } from './ViewControls.ts';
 import { FrameTiming } from './FrameTiming.ts';
 import { connectErrorText, currentLang, initialLang, setLang, t, type MessageId } from './i18n.ts';
 import { installTestHook, type PitattoTestHook } from './testHook.ts';
+import { AnalysisView } from './analysis/index.ts';
+import { ReplayUi, sessionFromShareFragment, shareHashFragment } from './replay/index.ts';
+import type { Session } from '../gyro/session/schema.ts';
+import { Sessions } from './library/index.ts';
+import type { LinkTap } from './room/index.ts';
+import type { CameraPreset } from '../view/index.ts';
 
 /** How often the status panel is refreshed while a source is active, ms. */
 const PANEL_REFRESH_MS = 250;
@@ -44,6 +50,7 @@ const SOURCE_NAMES: Record<LinkKind, MessageId> = {
   bluetooth: 'srcBluetooth',
   demo: 'srcDemo',
   websocket: 'srcWebsocket',
+  room: 'srcRoom',
 };
 
 /** What the status heading shows, rebuilt when the language changes. */
@@ -101,13 +108,19 @@ export class PitattoApp {
   private readonly hook: PitattoTestHook;
   private scene: AttitudeScene | null = null;
   private plots: PlotPanel | null = null;
+  /** The gait analysis panel (app/analysis/), behind the header's Analysis button. */
+  private analysis: AnalysisView | null = null;
   private stream: FrameStream | null = null;
   /** The open link, or null. */
   private link: ByteLink | null = null;
   /** The link that ended last, for one-click reconnect. */
   private lastLink: ByteLink | null = null;
   private player: RecordingPlayer | null = null;
-  private sourceKind: LinkKind | 'recording' | null = null;
+  private sourceKind: LinkKind | 'recording' | 'session' | null = null;
+  /** Replay of stored sessions (library, share link, import): app/replay/. */
+  private replayUi: ReplayUi | null = null;
+  /** Recording and the session library: app/library/. */
+  private sessions: Sessions | null = null;
   private coreReady = false;
   private connecting = false;
   private refreshTimer = 0;
@@ -123,6 +136,8 @@ export class PitattoApp {
   /** performance.now() when the chunk being decoded reached the page; NaN outside a chunk (replay). */
   private chunkAt_ms = Number.NaN;
   private readonly timing = new FrameTiming();
+  /** Sees the open link's bytes and its end: the Classroom panel publishes them (app/room/). */
+  linkTap: LinkTap | null = null;
 
   // the current session's view of the stream
   private readonly rawE123 = new Float64Array(9);
@@ -178,6 +193,11 @@ export class PitattoApp {
       camera: () => this.scene?.cameraPose() ?? null,
       leg: () => this.scene?.legBoxes() ?? null,
       timing: () => this.timing.snapshot(),
+      analysis: () => this.analysis?.snapshot() ?? null,
+      replay: () => this.replayUi?.snapshot() ?? null,
+      recording: () => this.sessions?.recording() ?? null,
+      sessions: () => this.sessions?.sessions() ?? [],
+      benchRecorder: async (options) => (await import('./library/benchRecorder.ts')).benchRecorder(options),
     });
   }
 
@@ -219,7 +239,14 @@ export class PitattoApp {
       console.error('[plots] no plots:', err);
       this.el.plots.hidden = true;
     }
+    this.startAnalysis();
 
+    // a share link decodes and replays while the core loads (the link's first frame is on the
+    // clock, and a replay needs no decoder)
+    const shareFragment = shareHashFragment(location.hash);
+    const shared = shareFragment === null ? undefined : sessionFromShareFragment(shareFragment);
+    shared?.catch(() => undefined); // reported by openShareHash
+    this.startReplay(shared);
     try {
       await loadCore();
     } catch (err) {
@@ -231,11 +258,12 @@ export class PitattoApp {
     if (this.disposed) return;
     this.coreReady = true;
     this.stream = new FrameStream();
-    this.setConnection(() => ['idle', t('notConnected'), t('idleHint')]);
+    if (this.sourceKind !== 'session') this.setConnection(() => ['idle', t('notConnected'), t('idleHint')]);
     this.refreshPanel();
     this.updateControls();
     this.scene?.render();
     this.hook.ready = true;
+    void this.startLibrary();
   }
 
   /** Closes the source and frees the decoder and the view. */
@@ -249,10 +277,16 @@ export class PitattoApp {
     this.lastLink = null;
     this.player?.dispose();
     this.player = null;
+    this.replayUi?.dispose();
+    this.replayUi = null;
+    this.sessions?.dispose();
+    this.sessions = null;
     this.stream?.dispose();
     this.stream = null;
     this.scene?.dispose();
     this.scene = null;
+    this.analysis?.dispose();
+    this.analysis = null;
     this.plots?.dispose();
     this.plots = null;
     window.removeEventListener('pagehide', this.onPageHide);
@@ -274,6 +308,7 @@ export class PitattoApp {
       case 'demo':
         return this.support.worker;
       case 'websocket':
+      case 'room':
         return this.support.websocket;
     }
   }
@@ -281,21 +316,7 @@ export class PitattoApp {
   /** A new link of `kind` whose chunks and close reach this page while it is the open one. */
   private makeLink(kind: LinkKind): ByteLink {
     let link: ByteLink | null = null;
-    const events: LinkEvents = {
-      onChunk: (chunk) => {
-        if (link !== null && link === this.link && this.stream) {
-          this.chunkAt_ms = performance.now();
-          this.stream.push(chunk, this.onFrame);
-          this.timing.decoded(this.chunkAt_ms, performance.now());
-          this.chunkAt_ms = Number.NaN;
-          // the chunk's last attitude goes on screen now, not an animation frame later
-          this.scene?.present();
-        }
-      },
-      onClose: (reason, detail) => {
-        if (link !== null) this.onLinkClosed(link, reason, detail);
-      },
-    };
+    const events = this.linkEvents(() => link);
     switch (kind) {
       case 'serial':
         link = new SerialLink({ serial: this.support.serial!, baudRate_bps: Number(this.el.baud.value) }, events);
@@ -309,8 +330,56 @@ export class PitattoApp {
       case 'websocket':
         link = new WebSocketLink({ url: this.el.bridgeUrl.value.trim() }, events);
         break;
+      case 'room':
+        throw new Error('[app] a room link comes from connectWith()');
     }
     return link;
+  }
+
+  /** The events a link of this page gets: its chunks and close count while it is the open one. */
+  private linkEvents(current: () => ByteLink | null): LinkEvents {
+    return {
+      onChunk: (chunk) => {
+        const link = current();
+        if (link !== null && link === this.link && this.stream) {
+          this.chunkAt_ms = performance.now();
+          this.stream.push(chunk, this.onFrame);
+          this.timing.decoded(this.chunkAt_ms, performance.now());
+          this.chunkAt_ms = Number.NaN;
+          // the chunk's last attitude goes on screen now, not an animation frame later
+          this.scene?.present();
+          this.linkTap?.chunk(chunk);
+        }
+      },
+      onClose: (reason, detail) => {
+        const link = current();
+        if (link !== null) this.onLinkClosed(link, reason, detail);
+      },
+    };
+  }
+
+  /** Connects a link made elsewhere (the classroom viewer's), fed and shown like the picker's. */
+  connectWith(make: (events: LinkEvents) => ByteLink): Promise<void> {
+    let link: ByteLink | null = null;
+    link = make(this.linkEvents(() => link));
+    return this.connectLink(link, false);
+  }
+
+  /** The open link's decoder counters (zero without one). */
+  linkStats(): LinkStats {
+    return this.currentStats();
+  }
+
+  /** Puts the camera at a preset (the classroom teacher's "change everyone's viewpoint"). */
+  setCameraPreset(preset: CameraPreset): void {
+    this.scene?.setCameraPreset(preset);
+  }
+
+  /** The session being replayed and the replay's time (from its first sample, s), or null. */
+  currentReplay(): { session: Session; at_s: number } | null {
+    const session = this.replayUi?.controller.current ?? null;
+    const snap = this.replayUi?.snapshot() ?? null;
+    return session && snap ? { session, at_s: snap.t_s } : null;
   }
 
   private readonly onConnectClick = (): void => {
@@ -331,6 +400,7 @@ export class PitattoApp {
   private async connectLink(link: ByteLink, reconnect: boolean): Promise<void> {
     // a replay stops at once (no await), so a chooser still opens from this click
     this.stopRecording();
+    this.replayUi?.close();
     this.hideBanner();
     this.connecting = true;
     this.setConnection(() => ['connecting', connectingText(link), describeLink(link)]);
@@ -357,6 +427,7 @@ export class PitattoApp {
     this.lastLink = null;
     this.startSession(link.kind, reconnect);
     this.link = link;
+    this.sessions?.linkUp(link.kind);
     this.setConnection(() => ['connected', connectedText(link), describeLink(link)]);
     this.updateControls();
     this.startRefreshing();
@@ -366,6 +437,8 @@ export class PitattoApp {
     if (link !== this.link) return;
     this.link = null;
     this.lastLink = link;
+    this.sessions?.linkDown();
+    this.linkTap?.closed();
     this.stopRefreshing();
     if (this.el.banner.dataset.kind === 'garbage') this.hideBanner(); // about a link that is gone
     if (reason === 'closed') {
@@ -394,6 +467,7 @@ export class PitattoApp {
     if (!this.coreReady) return;
     this.hideBanner();
     this.stopRecording();
+    this.replayUi?.close();
     if (this.link) await this.link.disconnect();
     const stream = this.startSession('recording', false);
     const player: RecordingPlayer = new RecordingPlayer(stream, {
@@ -445,8 +519,119 @@ export class PitattoApp {
   };
 
   private readonly onPageHide = (): void => {
+    this.sessions?.pageHide();
     this.link?.dispose();
   };
+
+  // ---- gait analysis (app/analysis/) ----
+
+  /** The Analysis panel behind the header's Analysis button (open at once for `#analysis`). */
+  private startAnalysis(): void {
+    const panel = find('analysis');
+    const tab = find<HTMLButtonElement>('analysis-tab');
+    this.analysis = new AnalysisView(panel, {
+      replay: (session, at_s) => {
+        void this.openSession(session, at_s);
+        this.el.viewport.scrollIntoView({ block: 'nearest' });
+      },
+      currentSession: () => this.replayUi?.controller.current ?? null,
+    });
+    const show = (on: boolean): void => {
+      panel.hidden = !on;
+      tab.setAttribute('aria-pressed', String(on));
+      if (!on) return;
+      this.analysis?.refresh();
+      panel.scrollIntoView({ block: 'start' });
+    };
+    tab.addEventListener('click', () => show(panel.hidden));
+    if (location.hash === '#analysis') show(true);
+  }
+
+  // ---- replay of stored sessions (app/replay/) ----
+
+  /**
+   * Replays `session` in the main view from `at_s` (device time from its first sample): what the
+   * library, a share link, an import and the analysis view call. A live link is disconnected first.
+   */
+  async openSession(session: Session, at_s?: number): Promise<void> {
+    if (!this.replayUi) return;
+    this.stopRecording();
+    if (this.link) await this.link.disconnect();
+    this.hideBanner();
+    this.replayUi.open(session, at_s);
+  }
+
+  /** Builds the replay bar and opens a share link in the address (`shared`: its decode, begun early). */
+  private startReplay(shared: Promise<Session> | undefined): void {
+    const session = (): Session | null => this.replayUi?.controller.current ?? null;
+    this.replayUi = new ReplayUi(find('replay'), {
+      begin: (s) => {
+        if (this.coreReady) {
+          this.startSession('session', false);
+        } else {
+          // a share link opened before the decoder loaded: the same fresh start, without a stream
+          this.sourceKind = 'session';
+          this.sampleCount = 0;
+          this.rate.reset();
+          this.setRegistration(false);
+          this.plots?.clear();
+        }
+        const sensor = s.meta.sensor;
+        this.infoView = sensor
+          ? () => ({ ...sensor, name: sensor.name || t('unnamed'), model: sensor.model in SENSOR_MODELS ? modelName(sensor.model as SensorModel) : sensor.model })
+          : null;
+        this.panel.setInfo(this.infoView ? this.infoView() : null);
+        this.startRefreshing();
+      },
+      show: (sample) => this.showSample(sample),
+      rewind: () => {
+        this.plots?.clear();
+        this.rate.reset();
+      },
+      ghost: (e123) => this.scene?.setGhostAttitude(e123),
+      present: () => this.scene?.present(),
+      stateChanged: () => {
+        const snap = this.replayUi?.snapshot() ?? null;
+        const name = session()?.meta.name || t('replayUntitled');
+        if (!snap) {
+          if (this.sourceKind === 'session') {
+            this.stopRefreshing();
+            this.setConnection(() => ['idle', t('replayClosedState'), t('idleHint')]);
+          }
+        } else if (snap.playing) {
+          this.setConnection(() => ['playing', t('replayPlayingState'), name]);
+        } else {
+          const end = snap.index >= snap.count - 1;
+          this.setConnection(() => [end ? 'finished' : 'idle', t(end ? 'replayFinishedState' : 'replayPausedState'), name]);
+        }
+        this.updateControls();
+      },
+      banner: (tone, message) => this.showBanner(tone, message),
+      saved: () => void this.sessions?.library.refresh(),
+    });
+    if (shared) void this.replayUi.openShareHash(location.hash, shared);
+  }
+
+  // ---- recording and the library (app/library/) ----
+
+  /** Adds the Record controls and the Library panel; a recording a reload cut off goes on. */
+  private async startLibrary(): Promise<void> {
+    const controls = document.querySelector<HTMLElement>('section.controls') ?? document.body;
+    this.sessions = await Sessions.install({
+      controls,
+      libraryParent: document.body,
+      libraryBefore: document.querySelector('footer.foot'),
+      notify: (tone, message) => this.showBanner(tone, message),
+      linkKind: () => this.link?.kind ?? null,
+      startDemo: () => {
+        this.el.source.value = 'demo';
+        this.updateControls();
+        this.onConnectClick();
+      },
+      open: (session) => this.openSession(session),
+    });
+    if (this.disposed) this.sessions.dispose();
+  }
 
   // ---- frames ----
 
@@ -454,7 +639,7 @@ export class PitattoApp {
    * A new session: a fresh decoder, so the counters describe this source alone. A reconnect of
    * the same link keeps the viewpoint registration (the device ran on); any other source drops it.
    */
-  private startSession(kind: LinkKind | 'recording', keepRegistration: boolean): FrameStream {
+  private startSession(kind: LinkKind | 'recording' | 'session', keepRegistration: boolean): FrameStream {
     this.stream?.dispose();
     this.stream = new FrameStream();
     this.sourceKind = kind;
@@ -474,6 +659,7 @@ export class PitattoApp {
 
   /** Every decoded frame; runs per sample, so it allocates nothing for samples. */
   private readonly onFrame = (f: Frame): void => {
+    if (this.link) this.sessions?.frame(f);
     switch (f.type) {
       case 'sample':
       case 'compact':
@@ -548,12 +734,14 @@ export class PitattoApp {
     if (!this.hasSample) return;
     this.refE123.set(this.rawE123);
     this.setRegistration(true);
+    this.replayUi?.controller.registerGhost();
   }
 
   /** "Reset": back to the first registration, the boot frame (E_ref = I). */
   private resetRegistration(): void {
     identityInto(this.refE123);
     this.setRegistration(false);
+    this.replayUi?.controller.resetGhost();
   }
 
   private setRegistration(on: boolean): void {
@@ -644,6 +832,9 @@ export class PitattoApp {
     this.el.frameLabel.textContent = this.frameText();
     this.el.projector.textContent = document.body.classList.contains('projector') ? t('projectorExit') : t('projector');
     this.plots?.relabel();
+    this.analysis?.relabel();
+    this.sessions?.relabel();
+    this.replayUi?.relabel();
     this.updateControls();
   }
 
@@ -685,6 +876,8 @@ export class PitattoApp {
     el.bannerAction.disabled = busy || !this.coreReady;
     el.changeViewpoint.disabled = !this.hasSample;
     el.resetRegistration.disabled = !this.registered;
+    this.analysis?.refresh();
+    this.sessions?.updateControls();
   }
 
   /** Says plainly what this browser cannot do, offers what it can, and picks a source that works. */
@@ -723,6 +916,8 @@ function connectingText(link: ByteLink): string {
       return t('startingDemo');
     case 'websocket':
       return t('connectingBridge');
+    case 'room':
+      return t('roomJoining');
   }
 }
 
@@ -736,6 +931,8 @@ function connectedText(link: ByteLink): string {
       return t('demoRunning');
     case 'websocket':
       return t('connectedBridge');
+    case 'room':
+      return t('roomConnected', { code: (link as { code?: string }).code ?? '' });
   }
 }
 
@@ -751,6 +948,8 @@ function describeLink(link: ByteLink): string {
       return t('descDemo');
     case 'websocket':
       return t('descBridge', { url: (link as WebSocketLink).url });
+    case 'room':
+      return t('roomDesc', { code: (link as { code?: string }).code ?? '' });
   }
 }
 
@@ -767,6 +966,8 @@ function lostText(link: ByteLink, reason: LinkCloseReason, detail?: string): [st
       return [t('demoStoppedState'), t('demoStopped', { detail: detail ?? t('unknownError') })];
     case 'websocket':
       return [t('bridgeClosedState'), t('bridgeClosed', { detail: detail ?? t('noReason') })];
+    case 'room':
+      return [t('roomClosedState'), t('roomClosed', { detail: detail ?? t('noReason') })];
   }
 }
 

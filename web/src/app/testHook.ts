@@ -1,5 +1,9 @@
 import type { LinkStats } from '../gyro/index.ts';
+import type { AnalysisSnapshot } from './analysis/types.ts';
 import type { TimingSnapshot } from './FrameTiming.ts';
+import type { ReplaySnapshot } from './replay/types.ts';
+import type { StoredSessionMeta } from '../gyro/session/store.ts';
+import type { RecordingState, RecorderBenchOptions, RecorderBenchResult } from './library/types.ts';
 
 /**
  * `window.__pitatto`: a small read-only window into the page, for the Playwright specs in
@@ -24,6 +28,24 @@ import type { TimingSnapshot } from './FrameTiming.ts';
  * - `leg()`: the leg sizes in force (shankLength_m, footLength_m) and the drawn boxes' extents along
  *   e1 e2 e3 in metres, read from their geometry (shank_m, foot_m); null without WebGL.
  * - `timing()`: the page's frame timing (FrameTiming.ts) for `npm run bench -- web`.
+ * - `analysis()`: the Analysis panel (app/analysis/): `state` ('idle' | 'working' | 'done' | 'error'),
+ *   `session` (the analysed session's id or null), from the core's result `bouts` and `steps` (kept
+ *   steps over all bouts) and `findings` (its plain sentences), and what is on screen: `rows` (step
+ *   rows in the table), `strobeFrames` (leg frames built in the strobe view) and `plotSeries` (lines
+ *   in the twist plot). `state` is 'done' once the strobe is built.
+ * - `replay()`: the replay of a stored session (app/replay/), or null when none is open: its
+ *   name and source, the frame `index` shown (0-based) of `count`, `t_s` (device time of that frame
+ *   from the first, s), `duration_s`, `playing`, `speed` (× real time), `loop` ([from, to] frame
+ *   indices or null), `view` ('device' | 'offline' | 'both'), `offline` ('none' | 'running' |
+ *   'ready' | 'failed': the offline reconstruction), `ghostE123` (the faint second attitude on
+ *   screen, registered, or null) and `firstDrawn_ms` (performance.now() when the session's first
+ *   frame was drawn). `lastE123()` / `registeredE123()` are the main view's frame; `source()` is 'session'.
+ * - `recording()`: the recording in progress, else the last one this page made, else null (app/library/):
+ *   id, name, recording, samples (taken), savedSamples (committed to IndexedDB), duration_s,
+ *   savedDuration_s (device time first to last sample), marks.
+ * - `sessions()`: the library as its panel last listed it (SessionMeta plus `recording`), newest first.
+ * - `benchRecorder(options)`: for `npm run bench -- sessions` only: records synthetic samples faster than
+ *   real time into a throwaway database and reports per-chunk main-thread time and samples stored vs fed.
  */
 export interface PitattoTestHook {
   ready: boolean;
@@ -37,6 +59,11 @@ export interface PitattoTestHook {
   camera(): number[] | null;
   leg(): { shankLength_m: number; footLength_m: number; shank_m: number[]; foot_m: number[] } | null;
   timing(): TimingSnapshot;
+  analysis(): AnalysisSnapshot | null;
+  replay(): ReplaySnapshot | null;
+  recording(): RecordingState | null;
+  sessions(): StoredSessionMeta[];
+  benchRecorder(options: RecorderBenchOptions): Promise<RecorderBenchResult>;
 }
 
 declare global {
@@ -62,6 +89,11 @@ export function installTestHook(source: TestHookSource): PitattoTestHook {
     camera: () => source.camera(),
     leg: () => source.leg(),
     timing: () => source.timing(),
+    analysis: () => source.analysis(),
+    replay: () => source.replay(),
+    recording: () => source.recording(),
+    sessions: () => source.sessions(),
+    benchRecorder: (options) => source.benchRecorder(options),
   };
   window.__pitatto = hook;
   return hook;

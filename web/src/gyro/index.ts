@@ -13,3 +13,6 @@ export { AttitudeStream, STREAM_SAMPLE_STRIDE } from './attitude-stream.ts';
 export type { AttitudeStreamOptions } from './attitude-stream.ts';
 export { rodriguesStep, orthonormalise, integrateGyro, GAP_MAX_S, ORTH_EVERY } from './rodrigues.ts';
 export type { RodriguesVariant } from './rodrigues.ts';
+export * from './session/index.ts';
+export { analyseGait, rateAbout, GaitError, GAIT_NO_WALKING } from './gait.ts';
+export type { GaitInput, GaitOptions, GaitStep, GaitStats, GaitBout, GaitSegment, GaitComparison, GaitMounting, GaitResult } from './gait.ts';
