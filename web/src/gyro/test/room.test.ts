@@ -3,7 +3,7 @@
 // place of the browser's WebSocket; plus the server's bounded pieces on their own.
 /// <reference path="../../../server/ws.d.ts" />
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { createInterface } from 'node:readline';
@@ -19,7 +19,17 @@ import { CONTENT_SECURITY_POLICY, resolveStatic } from '../../../server/room/Sta
 import { repoRoot, wasmBytes } from './helpers.ts';
 
 const web = join(repoRoot, 'web');
-const dist = join(web, 'dist');
+/**
+ * A page folder of the test's own: the server serves whatever folder it is given, and this suite
+ * runs before (and without) a production build. Beside it, files the server must never hand out.
+ */
+const pageRoot = mkdtempSync(join(tmpdir(), 'pitatto-room-page-'));
+const dist = join(pageRoot, 'dist');
+mkdirSync(join(dist, '.git'), { recursive: true });
+writeFileSync(join(dist, 'index.html'), '<!doctype html><title>Pitatto (room test page)</title>\n');
+writeFileSync(join(dist, 'favicon.svg'), '<svg xmlns="http://www.w3.org/2000/svg"/>\n');
+writeFileSync(join(dist, '.git', 'config'), '[core]\n');
+writeFileSync(join(pageRoot, 'package.json'), '{}\n');
 const open = (u: string): RoomSocketLike => new WebSocket(u) as unknown as RoomSocketLike;
 const sleep = (ms: number): Promise<void> => new Promise((r) => setTimeout(r, ms));
 
@@ -106,6 +116,7 @@ beforeAll(async () => {
 
 afterAll(async () => {
   await stopRoom(sim);
+  rmSync(pageRoot, { recursive: true, force: true });
 });
 
 describe('room server --sim', () => {
