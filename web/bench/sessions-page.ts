@@ -10,14 +10,13 @@
 //   (in web/) node --import tsx bench/sessions-page.ts [--seconds 3600] [--runs 7] [--dist DIR] [--no-build]
 /// <reference lib="dom" />
 import { spawnSync } from 'node:child_process';
-import { createServer, type Server } from 'node:http';
-import { existsSync, readFileSync, statSync } from 'node:fs';
-import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { AddressInfo } from 'node:net';
 import { chromium } from '@playwright/test';
 import config from '../playwright.config.ts';
 import type {} from '../src/app/testHook.ts';
+import { serveDist } from './serve-dist.ts';
 import type { RecorderBenchResult } from '../src/app/library/types.ts';
 import { benchShareOpen, printShareOpen } from './share-open.ts';
 
@@ -26,32 +25,9 @@ const web = resolve(here, '..');
 /** The issue's target: main-thread work per chunk while recording. */
 export const CHUNK_TARGET_MS = 2;
 
-const TYPES: Record<string, string> = {
-  '.html': 'text/html; charset=utf-8',
-  '.js': 'text/javascript; charset=utf-8',
-  '.css': 'text/css; charset=utf-8',
-  '.wasm': 'application/wasm',
-  '.svg': 'image/svg+xml',
-  '.png': 'image/png',
-  '.webmanifest': 'application/manifest+json',
-};
-
-/** A static server of `dist` on a free port of 127.0.0.1. */
-function serve(dist: string): Promise<Server> {
-  const server = createServer((req, res) => {
-    let file = normalize(join(dist, decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)));
-    if (!file.startsWith(dist)) return void res.writeHead(403).end();
-    if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
-    if (!existsSync(file)) return void res.writeHead(404).end();
-    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    res.end(readFileSync(file));
-  });
-  return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server)));
-}
-
 /** Records `seconds` at 100 Hz in the page through the real recorder; see app/library/benchRecorder.ts. */
 export async function benchRecording(dist: string, seconds = 3600): Promise<RecorderBenchResult & { browser: string }> {
-  const server = await serve(resolve(dist));
+  const server = await serveDist(dist);
   const launch = config.use?.launchOptions ?? {};
   const browser = await chromium.launch({ executablePath: launch.executablePath ?? '/usr/bin/chromium', args: launch.args });
   try {

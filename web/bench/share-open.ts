@@ -8,9 +8,7 @@
 // bench/sessions-page.ts may call benchShareOpen() instead and print its rows with its own.
 /// <reference lib="dom" />
 import { spawnSync } from 'node:child_process';
-import { createServer, type Server } from 'node:http';
-import { existsSync, readFileSync, statSync } from 'node:fs';
-import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { AddressInfo } from 'node:net';
 import { cpus, loadavg } from 'node:os';
@@ -18,36 +16,13 @@ import { chromium } from '@playwright/test';
 import config from '../playwright.config.ts';
 import { encodeShareFragment, SHARE_FRAGMENT_PREFIX } from '../src/gyro/session/share-link.ts';
 import type {} from '../src/app/testHook.ts';
+import { serveDist } from './serve-dist.ts';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const web = resolve(here, '..');
 const SIM = resolve(web, '..', 'firmware', 'build', 'pitatto-sim');
 /** The issue's target: link to first frame drawn. */
 export const SHARE_OPEN_TARGET_MS = 500;
-
-const TYPES: Record<string, string> = {
-  '.html': 'text/html; charset=utf-8',
-  '.js': 'text/javascript; charset=utf-8',
-  '.css': 'text/css; charset=utf-8',
-  '.wasm': 'application/wasm',
-  '.svg': 'image/svg+xml',
-  '.png': 'image/png',
-  '.json': 'application/json',
-  '.webmanifest': 'application/manifest+json',
-};
-
-/** A static server of `dist` on a free port of 127.0.0.1. */
-function serve(dist: string): Promise<Server> {
-  const server = createServer((req, res) => {
-    let file = normalize(join(dist, decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname)));
-    if (!file.startsWith(dist)) return void res.writeHead(403).end();
-    if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
-    if (!existsSync(file)) return void res.writeHead(404).end();
-    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    res.end(readFileSync(file));
-  });
-  return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server)));
-}
 
 /** The virtual sensor's walk, `seconds` long, as a share fragment of its true attitude. */
 async function walkFragment(seconds: number): Promise<string> {
@@ -87,7 +62,7 @@ function quantile(sorted: number[], q: number): number {
 
 /** Opens each clip's link `runs` times in fresh contexts of one headless Chromium; `dist` is a production build. */
 export async function benchShareOpen(dist: string, runs = 7, clips_s: number[] = [10, 60]): Promise<ShareOpenRow[]> {
-  const server = await serve(resolve(dist));
+  const server = await serveDist(dist);
   const base = `http://127.0.0.1:${(server.address() as AddressInfo).port}/`;
   const launch = config.use?.launchOptions ?? {};
   const browser = await chromium.launch({ executablePath: launch.executablePath ?? '/usr/bin/chromium', args: launch.args });

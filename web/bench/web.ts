@@ -13,52 +13,21 @@
 // Prints a table beside the targets; asserts nothing. Run by `npm run bench -- web` after `vite build`.
 //   (in web/) node --import tsx bench/web.ts [--seconds N]
 /// <reference lib="dom" />
-import { createServer, type Server } from 'node:http';
-import { readFileSync, existsSync, statSync } from 'node:fs';
-import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { readFileSync, existsSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
 import type { AddressInfo } from 'node:net';
 import { chromium } from '@playwright/test';
 import config from '../playwright.config.ts';
 import type {} from '../src/app/testHook.ts';
+import { serveDist } from './serve-dist.ts';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = resolve(here, '..', 'dist');
 const WARMUP_S = 3;
 const secondsArg = process.argv.indexOf('--seconds');
 const RUN_S = secondsArg > 0 ? Number(process.argv[secondsArg + 1]) : 20;
-
-const TYPES: Record<string, string> = {
-  '.html': 'text/html; charset=utf-8',
-  '.js': 'text/javascript; charset=utf-8',
-  '.css': 'text/css; charset=utf-8',
-  '.wasm': 'application/wasm',
-  '.svg': 'image/svg+xml',
-  '.png': 'image/png',
-  '.json': 'application/json',
-  '.webmanifest': 'application/manifest+json',
-};
-
-/** A tiny static server of web/dist on a free port of 127.0.0.1. */
-function serve(): Promise<Server> {
-  const server = createServer((req, res) => {
-    const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
-    let file = normalize(join(dist, path));
-    if (!file.startsWith(dist)) {
-      res.writeHead(403).end();
-      return;
-    }
-    if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
-    if (!existsSync(file)) {
-      res.writeHead(404).end();
-      return;
-    }
-    res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    res.end(readFileSync(file));
-  });
-  return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server)));
-}
 
 /** The JS index.html loads at startup (module scripts, modulepreloads) and what they import statically. */
 function initialJs(): { files: string[]; gzip_B: number; raw_B: number } {
@@ -128,7 +97,7 @@ function instrument(): void {
 async function main(): Promise<void> {
   if (!existsSync(join(dist, 'index.html'))) throw new Error('no web/dist: run vite build first (npm run bench -- web does)');
   const js = initialJs();
-  const server = await serve();
+  const server = await serveDist(dist);
   const port = (server.address() as AddressInfo).port;
   const launch = config.use?.launchOptions ?? {};
   const browser = await chromium.launch({ executablePath: launch.executablePath ?? '/usr/bin/chromium', args: launch.args });
