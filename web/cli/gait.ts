@@ -2,6 +2,7 @@
 // core (the same code as the page's Analysis view).
 import { analyseGait, GaitError, type GaitOptions } from '../src/gyro/index.ts';
 import { CliError } from './cli-error.ts';
+import { scanOptions } from './options.ts';
 import { loadNodeCore } from './node-core.ts';
 import { writeOut } from './output.ts';
 import { readSamplesCsv } from './samples-csv.ts';
@@ -54,19 +55,7 @@ function numbers(option: string, value: string, count: number, integers: boolean
 
 function parseArgs(args: string[]): Args {
   const a: Args = { help: false, input: null, options: {} };
-  for (let i = 0; i < args.length; i++) {
-    const arg = args[i]!;
-    if (arg === '-h' || arg === '--help') {
-      a.help = true;
-      continue;
-    }
-    const eq = arg.indexOf('=');
-    const name = arg.startsWith('--') && eq > 0 ? arg.slice(0, eq) : arg;
-    if (!['--in', '--long-axis', '--compare'].includes(name)) {
-      throw new CliError(`gait: unknown ${arg.startsWith('-') ? 'option' : 'argument'} '${arg}' (see pitatto gait --help)`);
-    }
-    const value = name !== arg ? arg.slice(eq + 1) : args[++i];
-    if (value === undefined || value === '') throw new CliError(`gait: ${name} needs a value`);
+  a.help = scanOptions('gait', args, ['--in', '--long-axis', '--compare'], (name, value) => {
     switch (name) {
       case '--in': a.input = value; break;
       case '--long-axis': {
@@ -81,7 +70,7 @@ function parseArgs(args: string[]): Args {
         break;
       }
     }
-  }
+  });
   if (!a.help && a.input === null) throw new CliError('gait: --in FILE is required (see pitatto gait --help)');
   return a;
 }

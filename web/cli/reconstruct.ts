@@ -7,6 +7,7 @@ import {
   GAP_MAX_S, type BiasMode, type ReconstructMode, type RodriguesVariant,
 } from '../src/gyro/index.ts';
 import { CliError } from './cli-error.ts';
+import { scanOptions } from './options.ts';
 import { loadNodeCore } from './node-core.ts';
 import { writeOut } from './output.ts';
 import { readSamplesCsv } from './samples-csv.ts';
@@ -54,21 +55,7 @@ function choice<T extends string>(option: string, value: string, allowed: readon
 
 function parseArgs(args: string[]): Args {
   const a: Args = { help: false, input: null, out: null, mode: 'gyro', bias: 'auto', rodrigues: 'exact' };
-  for (let i = 0; i < args.length; i++) {
-    const arg = args[i]!;
-    if (arg === '-h' || arg === '--help') {
-      a.help = true;
-      continue;
-    }
-    const eq = arg.indexOf('=');
-    const name = arg.startsWith('--') && eq > 0 ? arg.slice(0, eq) : arg;
-    if (!['--in', '--out', '--mode', '--bias', '--rodrigues'].includes(name)) {
-      throw new CliError(`reconstruct: unknown ${arg.startsWith('-') ? 'option' : 'argument'} '${arg}' (see pitatto reconstruct --help)`);
-    }
-    let value: string | undefined;
-    if (name !== arg) value = arg.slice(eq + 1);
-    else value = args[++i];
-    if (value === undefined || value === '') throw new CliError(`reconstruct: ${name} needs a value`);
+  a.help = scanOptions('reconstruct', args, ['--in', '--out', '--mode', '--bias', '--rodrigues'], (name, value) => {
     switch (name) {
       case '--in': a.input = value; break;
       case '--out': a.out = value; break;
@@ -76,7 +63,7 @@ function parseArgs(args: string[]): Args {
       case '--bias': a.bias = choice(name, value, BIAS_MODES); break;
       case '--rodrigues': a.rodrigues = choice(name, value, RODRIGUES_VARIANTS); break;
     }
-  }
+  });
   if (!a.help && a.input === null) throw new CliError('reconstruct: --in FILE is required (see pitatto reconstruct --help)');
   return a;
 }

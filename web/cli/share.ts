@@ -9,6 +9,7 @@ import {
   SHARE_RATE_HZ, ShareLinkError,
 } from '../src/gyro/index.ts';
 import { CliError } from './cli-error.ts';
+import { scanOptions } from './options.ts';
 import { loadNodeCore } from './node-core.ts';
 import { writeOut } from './output.ts';
 import { readSamplesCsv } from './samples-csv.ts';
@@ -59,17 +60,7 @@ function seconds(option: string, value: string): number {
 
 function parseArgs(args: string[]): Args {
   const a: Args = { help: false, input: null, from: -Infinity, to: Infinity, base: DEFAULT_BASE, name: null, rate: SHARE_RATE_HZ };
-  for (let i = 0; i < args.length; i++) {
-    const arg = args[i]!;
-    if (arg === '-h' || arg === '--help') {
-      a.help = true;
-      continue;
-    }
-    const eq = arg.indexOf('=');
-    const name = arg.startsWith('--') && eq > 0 ? arg.slice(0, eq) : arg;
-    if (!OPTIONS.includes(name)) throw new CliError(`share: unknown ${arg.startsWith('-') ? 'option' : 'argument'} '${arg}' (see pitatto share --help)`);
-    const value = name !== arg ? arg.slice(eq + 1) : args[++i];
-    if (value === undefined || (value === '' && name !== '--name')) throw new CliError(`share: ${name} needs a value`);
+  a.help = scanOptions('share', args, OPTIONS, (name, value) => {
     switch (name) {
       case '--in': a.input = value; break;
       case '--from': a.from = seconds(name, value); break;
@@ -93,7 +84,7 @@ function parseArgs(args: string[]): Args {
         break;
       }
     }
-  }
+  }, ['--name']);
   if (!a.help && a.input === null) throw new CliError('share: --in FILE is required (see pitatto share --help)');
   if (a.from >= a.to) throw new CliError(`share: --from ${a.from} is not before --to ${a.to}`);
   return a;
