@@ -10,7 +10,7 @@
 // --sim, to pace pitatto-sim's output by its sample timestamps (it writes as fast as it can).
 import { fileURLToPath } from 'node:url';
 import { WebSocketServer, type WebSocket } from 'ws';
-import { SIM_SCENARIOS, startSource, type SourceOptions } from './source.ts';
+import { parseServerArgs, startSource, UsageError, type ServerOptions } from './source.ts';
 
 /** A page that lags this far behind (bytes queued in its socket) is dropped rather than buffered forever. */
 const MAX_BUFFERED_BYTES = 1 << 20;
@@ -28,40 +28,11 @@ Open the page, choose Source: Bridge and Connect.
   --host H        address to listen on (default 127.0.0.1: this machine only)
 `;
 
-export interface BridgeOptions extends SourceOptions {
-  port: number;
-  host: string;
-}
-
-class UsageError extends Error {}
+export type BridgeOptions = ServerOptions;
 
 export function parseArgs(argv: string[]): BridgeOptions {
-  const o: BridgeOptions = { serial: null, baud_bps: 115200, sim: false, scenario: 'walk-twist', seed: 1, port: 8765, host: '127.0.0.1' };
-  const value = (i: number, name: string): string => {
-    const v = argv[i + 1];
-    if (v === undefined || v.startsWith('--')) throw new UsageError(`${name} needs a value`);
-    return v;
-  };
-  const int = (v: string, name: string, min: number, max: number): number => {
-    const n = Number(v);
-    if (!Number.isInteger(n) || n < min || n > max) throw new UsageError(`${name}: '${v}' is not an integer in ${min}..${max}`);
-    return n;
-  };
-  for (let i = 0; i < argv.length; i++) {
-    const a = argv[i];
-    switch (a) {
-      case '--serial': o.serial = value(i++, a); break;
-      case '--baud': o.baud_bps = int(value(i++, a), a, 300, 4_000_000); break;
-      case '--sim': o.sim = true; break;
-      case '--scenario': o.scenario = value(i++, a); break;
-      case '--seed': o.seed = int(value(i++, a), a, 0, 2 ** 32 - 1); break;
-      case '--port': o.port = int(value(i++, a), a, 0, 65535); break;
-      case '--host': o.host = value(i++, a); break;
-      default: throw new UsageError(`unknown option '${a}'`);
-    }
-  }
+  const o = parseServerArgs(argv, { serial: null, baud_bps: 115200, sim: false, scenario: 'walk-twist', seed: 1, port: 8765, host: '127.0.0.1' });
   if ((o.serial === null) === !o.sim) throw new UsageError('give exactly one of --serial PATH or --sim');
-  if (!SIM_SCENARIOS.includes(o.scenario)) throw new UsageError(`--scenario: unknown '${o.scenario}'`);
   return o;
 }
 

@@ -30,6 +30,52 @@ export interface SourceOptions {
   seed: number;
 }
 
+/** A command-line mistake: the servers print it with their usage and exit 2. */
+export class UsageError extends Error {}
+
+/** What both servers take on their command lines: a source, and where to listen. */
+export interface ServerOptions extends SourceOptions {
+  port: number;
+  host: string;
+}
+
+/**
+ * Parses `argv` into `o`: the shared options (--serial --baud --sim --scenario --seed --port
+ * --host) here, any other through `extra(name, value)`, which returns false for an option it does
+ * not know (`value()` takes the option's argument). Checks the scenario; the caller checks the
+ * combination of sources it allows.
+ */
+export function parseServerArgs<T extends ServerOptions>(argv: readonly string[], o: T, extra: (name: string, value: () => string) => boolean = () => false): T {
+  let i = 0;
+  const value = (): string => {
+    const v = argv[i + 1];
+    if (v === undefined || v.startsWith('--')) throw new UsageError(`${argv[i]} needs a value`);
+    i++;
+    return v;
+  };
+  const int = (name: string, min: number, max: number): number => {
+    const v = value();
+    const n = Number(v);
+    if (!Number.isInteger(n) || n < min || n > max) throw new UsageError(`${name}: '${v}' is not an integer in ${min}..${max}`);
+    return n;
+  };
+  for (; i < argv.length; i++) {
+    const a = argv[i]!;
+    switch (a) {
+      case '--serial': o.serial = value(); break;
+      case '--baud': o.baud_bps = int(a, 300, 4_000_000); break;
+      case '--sim': o.sim = true; break;
+      case '--scenario': o.scenario = value(); break;
+      case '--seed': o.seed = int(a, 0, 2 ** 32 - 1); break;
+      case '--port': o.port = int(a, 0, 65535); break;
+      case '--host': o.host = value(); break;
+      default: if (!extra(a, value)) throw new UsageError(`unknown option '${a}'`);
+    }
+  }
+  if (!SIM_SCENARIOS.includes(o.scenario)) throw new UsageError(`--scenario: unknown '${o.scenario}'`);
+  return o;
+}
+
 /** What a source tells its server. */
 export interface SourceEvents {
   chunk(bytes: Uint8Array): void;

@@ -11,7 +11,7 @@ import { networkInterfaces, tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { createInterface } from 'node:readline';
 import { fileURLToPath } from 'node:url';
-import { SIM_SCENARIOS, startSource, type SourceOptions } from '../source.ts';
+import { SIM_SCENARIOS, parseServerArgs, startSource, UsageError, type ServerOptions } from '../source.ts';
 import { RoomRegistry } from './Rooms.ts';
 import { RoomServer } from './RoomServer.ts';
 
@@ -37,56 +37,33 @@ viewer who opens the room's link (scan the QR code on the teacher's page, or typ
   --stats         answer 'stats' lines on stdin with a JSON line of CPU time and memory (the bench)
 `;
 
-export interface RoomOptions extends SourceOptions {
-  port: number;
-  host: string;
+export interface RoomOptions extends ServerOptions {
   dist: string;
   state: string | null | undefined;
   allowOrigins: string[];
   stats: boolean;
 }
 
-class UsageError extends Error {}
-
 export function parseArgs(argv: string[]): RoomOptions {
   const o: RoomOptions = {
     serial: null, baud_bps: 115200, sim: false, scenario: 'walk-twist', seed: 1, port: 8080, host: '0.0.0.0',
     dist: DEFAULT_DIST, state: undefined, allowOrigins: [], stats: false,
   };
-  const value = (i: number, name: string): string => {
-    const v = argv[i + 1];
-    if (v === undefined || v.startsWith('--')) throw new UsageError(`${name} needs a value`);
-    return v;
-  };
-  const int = (v: string, name: string, min: number, max: number): number => {
-    const n = Number(v);
-    if (!Number.isInteger(n) || n < min || n > max) throw new UsageError(`${name}: '${v}' is not an integer in ${min}..${max}`);
-    return n;
-  };
-  for (let i = 0; i < argv.length; i++) {
-    const a = argv[i];
+  parseServerArgs(argv, o, (a, value) => {
     switch (a) {
-      case '--serial': o.serial = value(i++, a); break;
-      case '--baud': o.baud_bps = int(value(i++, a), a, 300, 4_000_000); break;
-      case '--sim': o.sim = true; break;
-      case '--scenario': o.scenario = value(i++, a); break;
-      case '--seed': o.seed = int(value(i++, a), a, 0, 2 ** 32 - 1); break;
-      case '--port': o.port = int(value(i++, a), a, 0, 65535); break;
-      case '--host': o.host = value(i++, a); break;
-      case '--dist': o.dist = resolve(value(i++, a)); break;
-      case '--state': { const v = value(i++, a); o.state = v === 'none' ? null : resolve(v); break; }
+      case '--dist': o.dist = resolve(value()); return true;
+      case '--state': { const v = value(); o.state = v === 'none' ? null : resolve(v); return true; }
       case '--allow-origin': {
-        const v = value(i++, a);
+        const v = value();
         if (!/^https?:\/\/[^/\s]+$/.test(v)) throw new UsageError(`--allow-origin: '${v}' is not an origin like http://host:port`);
         o.allowOrigins.push(v);
-        break;
+        return true;
       }
-      case '--stats': o.stats = true; break;
-      default: throw new UsageError(`unknown option '${a}'`);
+      case '--stats': o.stats = true; return true;
+      default: return false;
     }
-  }
+  });
   if (o.serial !== null && o.sim) throw new UsageError('give at most one of --serial PATH or --sim');
-  if (!SIM_SCENARIOS.includes(o.scenario)) throw new UsageError(`--scenario: unknown '${o.scenario}'`);
   if (!existsSync(join(o.dist, 'index.html'))) throw new UsageError(`${o.dist} has no index.html: build the page first (npm run build)`);
   return o;
 }
