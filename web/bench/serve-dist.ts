@@ -1,8 +1,10 @@
 // A tiny static server of a production build (web/dist) for the browser benches, on a free port
 // of 127.0.0.1: what `vite preview` serves, without its start-up time.
+import { spawnSync } from 'node:child_process';
 import { createServer, type Server } from 'node:http';
 import { existsSync, readFileSync, statSync } from 'node:fs';
-import { extname, join, normalize, resolve } from 'node:path';
+import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 
 const TYPES: Record<string, string> = {
   '.html': 'text/html; charset=utf-8',
@@ -27,4 +29,22 @@ export function serveDist(dist: string): Promise<Server> {
     res.end(readFileSync(file));
   });
   return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server)));
+}
+
+const web = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+
+/** A bench run alone: the value of `--name` on its command line, or undefined. */
+export function argOf(name: string): string | undefined {
+  const i = process.argv.indexOf(name);
+  return i > 0 ? process.argv[i + 1] : undefined;
+}
+
+/** The build a bench run alone measures: `--dist DIR` (default web/dist), built first unless --no-build. */
+export function benchDist(what: string): string {
+  const dist = resolve(web, argOf('--dist') ?? 'dist');
+  if (!process.argv.includes('--no-build')) {
+    const b = spawnSync(process.execPath, [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'error', '--outDir', dist], { cwd: web, stdio: 'inherit' });
+    if (b.status !== 0) throw new Error(`[${what}] vite build failed`);
+  }
+  return dist;
 }

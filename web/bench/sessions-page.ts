@@ -9,19 +9,16 @@
 // Prints tables beside the targets; asserts nothing.
 //   (in web/) node --import tsx bench/sessions-page.ts [--seconds 3600] [--runs 7] [--dist DIR] [--no-build]
 /// <reference lib="dom" />
-import { spawnSync } from 'node:child_process';
-import { dirname, join, resolve } from 'node:path';
+import { resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { AddressInfo } from 'node:net';
 import { chromium } from '@playwright/test';
 import config from '../playwright.config.ts';
 import type {} from '../src/app/testHook.ts';
-import { serveDist } from './serve-dist.ts';
+import { argOf, benchDist, serveDist } from './serve-dist.ts';
 import type { RecorderBenchResult } from '../src/app/library/types.ts';
 import { benchShareOpen, printShareOpen } from './share-open.ts';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const web = resolve(here, '..');
 /** The target: main-thread work per chunk while recording. */
 export const CHUNK_TARGET_MS = 2;
 
@@ -54,15 +51,7 @@ export function printRecording(r: RecorderBenchResult & { browser: string }): vo
 }
 
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
-  const arg = (name: string) => {
-    const i = process.argv.indexOf(name);
-    return i > 0 ? process.argv[i + 1] : undefined;
-  };
-  const dist = resolve(web, arg('--dist') ?? 'dist');
-  if (!process.argv.includes('--no-build')) {
-    const b = spawnSync(process.execPath, [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'error', '--outDir', dist], { cwd: web, stdio: 'inherit' });
-    if (b.status !== 0) throw new Error('[sessions-page] vite build failed');
-  }
-  printRecording(await benchRecording(dist, Number(arg('--seconds') ?? 3600)));
-  printShareOpen(await benchShareOpen(dist, Number(arg('--runs') ?? 7)));
+  const dist = benchDist('sessions-page');
+  printRecording(await benchRecording(dist, Number(argOf('--seconds') ?? 3600)));
+  printShareOpen(await benchShareOpen(dist, Number(argOf('--runs') ?? 7)));
 }

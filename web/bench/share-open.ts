@@ -8,7 +8,7 @@
 // bench/sessions-page.ts may call benchShareOpen() instead and print its rows with its own.
 /// <reference lib="dom" />
 import { spawnSync } from 'node:child_process';
-import { dirname, join, resolve } from 'node:path';
+import { dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { AddressInfo } from 'node:net';
 import { cpus, loadavg } from 'node:os';
@@ -16,7 +16,7 @@ import { chromium } from '@playwright/test';
 import config from '../playwright.config.ts';
 import { encodeShareFragment, SHARE_FRAGMENT_PREFIX } from '../src/gyro/session/share-link.ts';
 import type {} from '../src/app/testHook.ts';
-import { serveDist } from './serve-dist.ts';
+import { argOf, benchDist, serveDist } from './serve-dist.ts';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const web = resolve(here, '..');
@@ -129,14 +129,6 @@ export function printShareOpen(rows: ShareOpenRow[]): void {
 }
 
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
-  const arg = (name: string) => {
-    const i = process.argv.indexOf(name);
-    return i > 0 ? process.argv[i + 1] : undefined;
-  };
-  const dist = resolve(web, arg('--dist') ?? 'dist');
-  if (!process.argv.includes('--no-build')) {
-    const b = spawnSync(process.execPath, [join(web, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--logLevel', 'error', '--outDir', dist], { cwd: web, stdio: 'inherit' });
-    if (b.status !== 0) throw new Error('[share-open] vite build failed');
-  }
-  printShareOpen(await benchShareOpen(dist, Number(arg('--runs') ?? 7)));
+  const dist = benchDist('share-open');
+  printShareOpen(await benchShareOpen(dist, Number(argOf('--runs') ?? 7)));
 }

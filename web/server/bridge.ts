@@ -10,7 +10,7 @@
 // --sim, to pace pitatto-sim's output by its sample timestamps (it writes as fast as it can).
 import { fileURLToPath } from 'node:url';
 import { WebSocketServer, type WebSocket } from 'ws';
-import { parseServerArgs, startSource, UsageError, type ServerOptions } from './source.ts';
+import { parseServerArgs, serverArgs, startSource, UsageError, type ServerOptions } from './source.ts';
 
 /** A page that lags this far behind (bytes queued in its socket) is dropped rather than buffered forever. */
 const MAX_BUFFERED_BYTES = 1 << 20;
@@ -54,19 +54,8 @@ function broadcast(server: WebSocketServer, chunk: Uint8Array): void {
 }
 
 export async function main(argv: string[]): Promise<void> {
-  let o: BridgeOptions;
-  try {
-    if (argv.includes('--help') || argv.includes('-h')) {
-      process.stdout.write(USAGE);
-      return;
-    }
-    o = parseArgs(argv);
-  } catch (err) {
-    if (!(err instanceof UsageError)) throw err;
-    process.stderr.write(`bridge: ${err.message}\n\n${USAGE}`);
-    process.exitCode = 2;
-    return;
-  }
+  const o = serverArgs('bridge', USAGE, argv, parseArgs);
+  if (o === null) return;
   const server = new WebSocketServer({ port: o.port, host: o.host });
   await new Promise<void>((resolve, reject) => {
     server.on('listening', resolve);

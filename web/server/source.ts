@@ -76,6 +76,25 @@ export function parseServerArgs<T extends ServerOptions>(argv: readonly string[]
   return o;
 }
 
+/**
+ * A server's command line: its usage on --help (null: nothing to run), its options from `parse`,
+ * or on a usage mistake the message and the usage on stderr with exit status 2 (null).
+ */
+export function serverArgs<T>(name: string, usage: string, argv: string[], parse: (argv: string[]) => T): T | null {
+  if (argv.includes('--help') || argv.includes('-h')) {
+    process.stdout.write(usage);
+    return null;
+  }
+  try {
+    return parse(argv);
+  } catch (err) {
+    if (!(err instanceof UsageError)) throw err;
+    process.stderr.write(`${name}: ${err.message}\n\n${usage}`);
+    process.exitCode = 2;
+    return null;
+  }
+}
+
 /** What a source tells its server. */
 export interface SourceEvents {
   chunk(bytes: Uint8Array): void;

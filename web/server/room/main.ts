@@ -11,7 +11,7 @@ import { networkInterfaces, tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { createInterface } from 'node:readline';
 import { fileURLToPath } from 'node:url';
-import { SIM_SCENARIOS, parseServerArgs, startSource, UsageError, type ServerOptions } from '../source.ts';
+import { SIM_SCENARIOS, parseServerArgs, serverArgs, startSource, UsageError, type ServerOptions } from '../source.ts';
 import { RoomRegistry } from './Rooms.ts';
 import { RoomServer } from './RoomServer.ts';
 
@@ -82,19 +82,8 @@ function lanAddresses(): string[] {
 }
 
 export async function main(argv: string[]): Promise<void> {
-  let o: RoomOptions;
-  try {
-    if (argv.includes('--help') || argv.includes('-h')) {
-      process.stdout.write(USAGE);
-      return;
-    }
-    o = parseArgs(argv);
-  } catch (err) {
-    if (!(err instanceof UsageError)) throw err;
-    process.stderr.write(`room: ${err.message}\n\n${USAGE}`);
-    process.exitCode = 2;
-    return;
-  }
+  const o = serverArgs('room', USAGE, argv, parseArgs);
+  if (o === null) return;
   const statePath = o.state === undefined ? (o.port === 0 ? null : join(tmpdir(), `pitatto-room-${o.port}.json`)) : o.state;
   const registry = new RoomRegistry(statePath, log);
   let port = o.port;
