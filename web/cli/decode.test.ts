@@ -1,40 +1,19 @@
 // `pitatto decode` as a real process (node + tsx), on the shared vectors, random bytes, a long
 // recording cut off by its reader, and bad command lines.
-import { spawn } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { join } from 'node:path';
+import { runCli, type CliRun, type CliRunOptions } from './run-cli.ts';
 import { describe, it } from 'vitest';
 import { concat, encodeFrame, hex, ints, randomBytes, vectors } from '../src/gyro/test/helpers.ts';
 
-const web = join(dirname(fileURLToPath(import.meta.url)), '..');
-const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
-const main = join(web, 'cli', 'main.ts');
 const scratch = mkdtempSync(join(tmpdir(), 'pitatto-cli-'));
 
-interface Run {
-  code: number | null;
-  stdout: string;
-  stderr: string;
-}
+type Run = CliRun;
 
 /** Runs the CLI with `args`, feeding `input` on stdin; `onStdout` may cut the pipe early. */
-function cli(args: string[], input?: Uint8Array, onStdout?: (child: ReturnType<typeof spawn>) => void): Promise<Run> {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, ['--import', tsx, main, ...args], { cwd: scratch, stdio: ['pipe', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.setEncoding('utf8').on('data', (d: string) => {
-      stdout += d;
-      onStdout?.(child);
-    });
-    child.stderr.setEncoding('utf8').on('data', (d: string) => (stderr += d));
-    child.stdin.on('error', () => {}); // the CLI may exit before reading everything
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-    child.stdin.end(input ?? new Uint8Array(0));
-  });
+function cli(args: string[], input?: Uint8Array, onStdout?: CliRunOptions['onStdout']): Promise<Run> {
+  return runCli(args, { cwd: scratch, stdin: input, onStdout });
 }
 
 function lines(out: string): Record<string, unknown>[] {

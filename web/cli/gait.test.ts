@@ -1,36 +1,23 @@
 // `pitatto gait` as a real process (node + tsx, the WASM build) on the virtual sensor's walks:
 // the JSON, the options, a session it cannot analyse, and bad command lines (gzip and the CSV
 // reader's own refusals are covered by reconstruct.test.ts: the same samples-csv.ts).
-import { spawn, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { fileURLToPath } from 'node:url';
+import { runCli, type CliRun } from './run-cli.ts';
 import { describe, expect, it } from 'vitest';
 import type { GaitResult } from '../src/gyro/index.ts';
 
 const web = join(dirname(fileURLToPath(import.meta.url)), '..');
 const root = join(web, '..');
-const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
-const main = join(web, 'cli', 'main.ts');
 const scratch = mkdtempSync(join(tmpdir(), 'pitatto-gait-'));
 
-interface Run {
-  code: number | null;
-  stdout: string;
-  stderr: string;
-}
+type Run = CliRun;
 
 function cli(args: string[]): Promise<Run> {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, ['--import', tsx, main, 'gait', ...args], { cwd: scratch, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.setEncoding('utf8').on('data', (d: string) => (stdout += d));
-    child.stderr.setEncoding('utf8').on('data', (d: string) => (stderr += d));
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-  });
+  return runCli(['gait', ...args], { cwd: scratch });
 }
 
 /** pitatto-sim --format csv with `args`, as text. */

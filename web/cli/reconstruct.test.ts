@@ -1,36 +1,22 @@
 // `pitatto reconstruct` as a real process (node + tsx, the WASM build): closed-form rotations,
 // gzip, --out, bad input and bad command lines, and one BROAD recording when it is present.
-import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { fileURLToPath } from 'node:url';
 import { gunzipSync, gzipSync } from 'node:zlib';
+import { runCli, type CliRun } from './run-cli.ts';
 import { describe, expect, it } from 'vitest';
 
 const web = join(dirname(fileURLToPath(import.meta.url)), '..');
-const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
-const main = join(web, 'cli', 'main.ts');
 const scratch = mkdtempSync(join(tmpdir(), 'pitatto-recon-'));
 const broadDir = join(web, '..', '..', 'shared', 'data', 'broad');
 const HEADER = 't,e1x,e1y,e1z,e2x,e2y,e2z,e3x,e3y,e3z,qw,qx,qy,qz';
 
-interface Run {
-  code: number | null;
-  stdout: string;
-  stderr: string;
-}
+type Run = CliRun;
 
 function cli(args: string[]): Promise<Run> {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, ['--import', tsx, main, 'reconstruct', ...args], { cwd: scratch, stdio: ['ignore', 'pipe', 'pipe'] });
-    let stdout = '';
-    let stderr = '';
-    child.stdout.setEncoding('utf8').on('data', (d: string) => (stdout += d));
-    child.stderr.setEncoding('utf8').on('data', (d: string) => (stderr += d));
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-  });
+  return runCli(['reconstruct', ...args], { cwd: scratch });
 }
 
 function file(name: string, content: string | Uint8Array): string {

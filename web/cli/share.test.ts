@@ -1,35 +1,24 @@
 // `pitatto share` and `pitatto unshare` as real processes (node + tsx): round trips within the
 // share-link targets from quaternion columns and from raw gyro, ranges and options, the link
 // from stdin, and bad command lines (exit 2, one line) and damaged links (exit 1).
-import { spawn } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { fileURLToPath } from 'node:url';
+import { runCli, type CliRun } from './run-cli.ts';
 import { describe, expect, it } from 'vitest';
 import { quatAngle, resampleQuat } from '../src/gyro/index.ts';
 import { broadTrack, csvColumns, simTrack } from '../src/gyro/test/session-fixtures.ts';
 import { CliError } from './cli-error.ts';
 
 const web = join(dirname(fileURLToPath(import.meta.url)), '..');
-const tsx = pathToFileURL(join(web, 'node_modules', 'tsx', 'dist', 'loader.mjs')).href;
-const main = join(web, 'cli', 'main.ts');
 const scratch = mkdtempSync(join(tmpdir(), 'pitatto-share-'));
 const excerpt = join(web, '..', 'tests', 'vectors', 'broad07_excerpt.csv.gz');
 
-interface Run { code: number | null; stdout: string; stderr: string }
+type Run = CliRun;
 
 function cli(args: string[], stdin?: string): Promise<Run> {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, ['--import', tsx, main, ...args], { cwd: scratch, stdio: [stdin === undefined ? 'ignore' : 'pipe', 'pipe', 'pipe'] });
-    if (!child.stdout || !child.stderr) throw new Error('no pipes');
-    let stdout = '', stderr = '';
-    child.stdout.setEncoding('utf8').on('data', (d: string) => (stdout += d));
-    child.stderr.setEncoding('utf8').on('data', (d: string) => (stderr += d));
-    child.on('error', reject);
-    child.on('close', (code) => resolve({ code, stdout, stderr }));
-    if (stdin !== undefined) child.stdin!.end(stdin);
-  });
+  return runCli(args, { cwd: scratch, stdin });
 }
 
 /** unshare's CSV as times and quaternions (header checked). */
