@@ -4,16 +4,14 @@
 // same code and token when the server has forgotten it.
 import { LinkConnectError } from './ByteLink.ts';
 import {
-  ROOM_MAX_BINARY_BYTES, parseServerMessage,
+  parseServerMessage,
   type RoomErrorCode, type RoomReplay, type RoomViewPreset,
 } from './roomProtocol.ts';
 import {
-  ROOM_PING_MS, ROOM_SILENT_PINGS, defaultRoomSocket, dropSocket, nextBackoff,
+  ROOM_PING_MS, ROOM_SILENT_PINGS, defaultRoomSocket, dropSocket, nextBackoff, publishChunk,
   type RoomSocketFactory, type RoomSocketLike,
 } from './RoomSocket.ts';
 
-/** Bytes the teacher's socket may hold unsent before chunks are dropped (the room never waits on it). */
-const PUBLISH_MAX_BUFFERED = 64 * 1024;
 const HOST_TIMEOUT_MS = 8000;
 
 export interface RoomPublisherOptions {
@@ -94,12 +92,7 @@ export class RoomPublisher {
   /** Publishes a chunk of protocol bytes (the WebSocket copies it); dropped when the socket is down or backed up. */
   publish(chunk: Uint8Array): void {
     const s = this.socket;
-    if (!s || !this.authed || s.readyState !== 1 || chunk.byteLength === 0) return;
-    if (s.bufferedAmount > PUBLISH_MAX_BUFFERED) {
-      this.droppedChunks++;
-      return;
-    }
-    for (let at = 0; at < chunk.byteLength; at += ROOM_MAX_BINARY_BYTES) s.send(chunk.subarray(at, at + ROOM_MAX_BINARY_BYTES));
+    if (s && this.authed && !publishChunk(s, chunk)) this.droppedChunks++;
   }
 
   mark(label: string): void {

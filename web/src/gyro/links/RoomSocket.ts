@@ -1,5 +1,6 @@
 // What the room's two clients (RoomLink for viewers, RoomPublisher for the teacher) share: the
-// socket they use, its factory, and the reconnect backoff.
+// socket they use, its factory, the reconnect backoff and how a publisher sends bytes.
+import { ROOM_MAX_BINARY_BYTES } from './roomProtocol.ts';
 import type { WebSocketLike } from './WebSocketLink.ts';
 
 /** The part of WebSocket the room clients use: WebSocketLink's, plus send. */
@@ -37,4 +38,18 @@ export function dropSocket(socket: RoomSocketLike): void {
   } catch {
     // already gone
   }
+}
+
+/** Bytes a publisher's socket may hold unsent before chunks are dropped (the room never waits on it). */
+export const PUBLISH_MAX_BUFFERED = 64 * 1024;
+
+/**
+ * Sends a chunk of protocol bytes in frames the server takes (the WebSocket copies them). False
+ * when it was dropped because the socket is backed up; nothing is sent on a socket that is not open.
+ */
+export function publishChunk(socket: RoomSocketLike, chunk: Uint8Array): boolean {
+  if (socket.readyState !== 1 || chunk.byteLength === 0) return true;
+  if (socket.bufferedAmount > PUBLISH_MAX_BUFFERED) return false;
+  for (let at = 0; at < chunk.byteLength; at += ROOM_MAX_BINARY_BYTES) socket.send(chunk.subarray(at, at + ROOM_MAX_BINARY_BYTES));
+  return true;
 }

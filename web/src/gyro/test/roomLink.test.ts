@@ -2,7 +2,8 @@
 // timers): what they send, how they rejoin after a Wi-Fi drop that never closes the socket, and
 // that a publish never waits on a backed-up socket.
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { ROOM_BACKOFF_MAX_MS, RoomLink, RoomPublisher, type RoomSocketLike, type RoomViewerState } from '../index.ts';
+import { ROOM_BACKOFF_MAX_MS, ROOM_MAX_BINARY_BYTES, RoomLink, RoomPublisher, type RoomSocketLike, type RoomViewerState } from '../index.ts';
+import { PUBLISH_MAX_BUFFERED, publishChunk } from '../links/RoomSocket.ts';
 
 class FakeSocket implements RoomSocketLike {
   binaryType = 'blob';
@@ -150,5 +151,26 @@ describe('RoomPublisher', () => {
     sockets[1]!.open();
     expect(sockets[1]!.sent).toEqual([{ type: 'host', code: 'ABCDEF', token }]);
     p.stop();
+  });
+});
+
+describe('publishChunk (the teacher\'s and the phone\'s publish)', () => {
+  const big = Uint8Array.from({ length: 2 * ROOM_MAX_BINARY_BYTES + 5 }, (_, k) => k & 0xff);
+  const cases: { why: string; readyState: number; buffered: number; chunk: Uint8Array; kept: boolean; frames: number[] }[] = [
+    { why: 'an open socket with room sends the chunk as one frame', readyState: 1, buffered: 0, chunk: new Uint8Array([1, 2, 3]), kept: true, frames: [3] },
+    { why: 'a chunk over the server\'s frame limit goes in frames it takes, in order', readyState: 1, buffered: 0, chunk: big, kept: true, frames: [ROOM_MAX_BINARY_BYTES, ROOM_MAX_BINARY_BYTES, 5] },
+    { why: 'a socket exactly at the limit still takes it', readyState: 1, buffered: PUBLISH_MAX_BUFFERED, chunk: new Uint8Array([1]), kept: true, frames: [1] },
+    { why: 'a backed-up socket drops the chunk rather than queue it (the room never waits)', readyState: 1, buffered: PUBLISH_MAX_BUFFERED + 1, chunk: new Uint8Array([1]), kept: false, frames: [] },
+    { why: 'a socket still connecting sends nothing and counts no drop (the chunk predates the room)', readyState: 0, buffered: 0, chunk: new Uint8Array([1]), kept: true, frames: [] },
+    { why: 'an empty chunk sends no empty frame', readyState: 1, buffered: 0, chunk: new Uint8Array(0), kept: true, frames: [] },
+  ];
+  it.each(cases)('$why', ({ readyState, buffered, chunk, kept, frames }) => {
+    const s = new FakeSocket('ws://x/room');
+    s.readyState = readyState;
+    s.bufferedAmount = buffered;
+    expect(publishChunk(s, chunk)).toBe(kept);
+    const sent = s.sent as Uint8Array[];
+    expect(sent.map((f) => f.byteLength)).toEqual(frames);
+    if (frames.length) expect(Uint8Array.from(sent.flatMap((f) => Array.from(f)))).toEqual(chunk);
   });
 });

@@ -4,15 +4,12 @@
 // capability, another phone already publishing: source-busy) ends it with the server's words;
 // a dropped connection is redialled with backoff.
 import {
-  ROOM_MAX_BINARY_BYTES, parseServerMessage, type RoomErrorCode,
+  parseServerMessage, type RoomErrorCode,
 } from '../roomProtocol.ts';
 import {
-  ROOM_PING_MS, defaultRoomSocket, dropSocket, nextBackoff,
+  ROOM_PING_MS, defaultRoomSocket, dropSocket, nextBackoff, publishChunk,
   type RoomSocketFactory, type RoomSocketLike,
 } from '../RoomSocket.ts';
-
-/** Bytes the socket may hold unsent before chunks are dropped (the phone never waits on it). */
-const PUBLISH_MAX_BUFFERED = 64 * 1024;
 
 export type PhonePublisherState = 'connecting' | 'publishing' | 'reconnecting' | 'ended';
 
@@ -57,12 +54,7 @@ export class PhonePublisher {
   /** Sends a chunk of protocol bytes (the WebSocket copies it); dropped while not publishing or backed up. */
   publish(chunk: Uint8Array): void {
     const s = this.socket;
-    if (!s || !this.authed || s.readyState !== 1 || chunk.byteLength === 0) return;
-    if (s.bufferedAmount > PUBLISH_MAX_BUFFERED) {
-      this.droppedChunks++;
-      return;
-    }
-    for (let at = 0; at < chunk.byteLength; at += ROOM_MAX_BINARY_BYTES) s.send(chunk.subarray(at, at + ROOM_MAX_BINARY_BYTES));
+    if (s && this.authed && !publishChunk(s, chunk)) this.droppedChunks++;
   }
 
   /** The phone's sensors stopped: viewers see "sensor disconnected" at once. */
