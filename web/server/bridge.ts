@@ -29,7 +29,7 @@ Open the page, choose Source: Bridge and Connect.
   --serial PATH   the sensor's port, e.g. /dev/ttyUSB0, /dev/tty.usbserial-1410 or COM3
   --baud N        its line speed (default 115200)
   --sim           firmware/build/pitatto-sim instead of a port, paced by its timestamps
-  --scenario S    for --sim: standstill | walk-normal | walk-twist (default walk-twist)
+  --scenario S    for --sim: standstill | walk-normal | walk-twist | wave (default walk-twist)
   --seed S        for --sim (default 1)
   --port N        WebSocket port (default 8765)
   --host H        address to listen on (default 127.0.0.1: this machine only)

@@ -19,7 +19,7 @@ const SIM_SECONDS = 1e6;
 /** After the serial port closes, try to reopen it this often, ms. */
 const REOPEN_MS = 1000;
 
-export const SIM_SCENARIOS = ['standstill', 'walk-normal', 'walk-twist'];
+export const SIM_SCENARIOS = ['standstill', 'walk-normal', 'walk-twist', 'wave'];
 
 /** A source's settings, as the bridge and the room take them from their command lines. */
 export interface SourceOptions {

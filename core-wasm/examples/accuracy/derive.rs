@@ -6,7 +6,10 @@
 //!   median sample interval);
 //! - [`long_walk`]: the virtual sensor's walk (firmware/build/pitatto-sim, walk-normal) tiled end to end with its
 //!   rests after the first removed: minutes of walking with no rest, its truth turned about the vertical so that
-//!   each tile starts where the last one ended.
+//!   each tile starts where the last one ended;
+//! - [`wave`]: the virtual sensor's wave, a stick waved by hand with no rest after its first 3 s that ends mid-swing
+//!   at 3-4 rad/s: the failure modes of the held-out set of issue 17 (continuous waving, rests only at the start,
+//!   recordings that end in motion), which BROAD does not show.
 use crate::Trial;
 use pitatto_core::attitude::Quat;
 use pitatto_core::reconstruct::Sample;
@@ -57,13 +60,13 @@ pub fn without_later_rests(tr: &Trial, prefix: &str) -> Trial {
 }
 
 /// One run of the virtual sensor as a trial; `moving` is true within 0.1 s of any change of the true attitude.
-fn sim_trial(sim: &str, seed: u32) -> Result<Trial, String> {
+fn sim_trial(sim: &str, scenario: &str, seed: u32) -> Result<Trial, String> {
     let out = std::process::Command::new(sim)
-        .args(["--scenario", "walk-normal", "--format", "csv", "--rate", "100", "--seed", &seed.to_string()])
+        .args(["--scenario", scenario, "--format", "csv", "--rate", "100", "--seed", &seed.to_string()])
         .output()
         .map_err(|e| format!("cannot run {sim}: {e}"))?;
     if !out.status.success() {
-        return Err(format!("{sim} --seed {seed} failed: {}", String::from_utf8_lossy(&out.stderr)));
+        return Err(format!("{sim} --scenario {scenario} --seed {seed} failed: {}", String::from_utf8_lossy(&out.stderr)));
     }
     let text = String::from_utf8(out.stdout).map_err(|e| e.to_string())?;
     let mut tr = Trial { name: String::new(), t: vec![], samples: vec![], qref: vec![], moving: vec![] };
@@ -82,7 +85,7 @@ fn sim_trial(sim: &str, seed: u32) -> Result<Trial, String> {
 
 /// `tiles` copies of the walk of `seed`, end to end, rests after the first removed.
 pub fn long_walk(sim: &str, seed: u32, tiles: usize) -> Result<Trial, String> {
-    let one = sim_trial(sim, seed)?;
+    let one = sim_trial(sim, "walk-normal", seed)?;
     let n = one.t.len();
     let dt = median_dt(&one.t);
     let mut tr =
@@ -102,6 +105,11 @@ pub fn long_walk(sim: &str, seed: u32, tiles: usize) -> Result<Trial, String> {
     }
     let name = tr.name.clone();
     Ok(without_later_rests(&tr, "").renamed(name))
+}
+
+/// The wave of `seed`, as the virtual sensor makes it.
+pub fn wave(sim: &str, seed: u32) -> Result<Trial, String> {
+    Ok(sim_trial(sim, "wave", seed)?.renamed(format!("wave_seed{seed}")))
 }
 
 impl Trial {

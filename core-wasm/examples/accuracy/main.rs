@@ -505,7 +505,7 @@ fn aligned_section(
     }
 }
 
-/// The recordings of derive.rs, by set: BROAD cut in motion, BROAD without its later rests, the long walks.
+/// The recordings of derive.rs, by set: BROAD cut in motion, BROAD without its later rests, the long walks, the waves.
 fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)> {
     let cuts: Vec<Trial> = trials.iter().filter_map(derive::cut_in_motion).collect();
     let norest: Vec<Trial> = trials.iter().map(|t| derive::without_later_rests(t, "norest_")).collect();
@@ -521,6 +521,13 @@ fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)
                     sets.push(("virtual sensor: walk-normal tiled 8 times, rests after the first removed".into(), w))
                 }
                 Err(e) => eprintln!("[accuracy] long walks skipped: {e}"),
+            }
+            match (1..=8).map(|seed| derive::wave(path, seed)).collect::<Result<Vec<Trial>, String>>() {
+                Ok(w) => sets.push((
+                    "virtual sensor: wave, a stick waved with no rest after its first 3 s, ending mid-swing".into(),
+                    w,
+                )),
+                Err(e) => eprintln!("[accuracy] waves skipped: {e}"),
             }
         }
         None => eprintln!("[accuracy] long walks skipped: no --sim PATH (firmware/build/pitatto-sim)"),

@@ -34,9 +34,11 @@ static const char usage_text[] =
     "+-2000 dps and +-16 g in the bin format, as the firmware does) walking the\n"
     "paper's protocol, run through the real firmware core. stdout gets data only; messages go to stderr.\n"
     "\n"
-    "  --scenario NAME   standstill | walk-normal | walk-twist | csv:FILE     (default walk-normal)\n"
+    "  --scenario NAME   standstill | walk-normal | walk-twist | wave | csv:FILE  (default walk-normal)\n"
     "                    walk-*: stand 3 s, 15 strides, stand 2 s, turn 180 deg, stand 2 s, 15 strides\n"
     "                    back, stand 3 s; walk-twist twists the shank in swing on the first bout only.\n"
+    "                    wave: a stick held in the hand, still 3 s, then waved (up to ~5 rad/s, ~1 g)\n"
+    "                    with no rest for 87 s; it ends mid-swing, and waves on past its end.\n"
     "                    csv:FILE replays a recording: header with t,gx,gy,gz (s, rad/s) and optionally\n"
     "                    ax,ay,az (m/s^2; else 0,0,9.80665); resampled to --rate by linear interpolation;\n"
     "                    FILE.gz is read through zlib; quantised without added noise or bias.\n"
@@ -57,7 +59,7 @@ static const char usage_text[] =
     "                    model's truth (passed through from a csv:FILE that has them, else empty)\n"
     "                    events: the model's gait events, bout,stride,toe_off_s,heel_strike_s,end_s,\n"
     "                    twist_deg, one row per stride (toe-off = the shank angle's minimum, heel strike\n"
-    "                    = phase 0.40; header only for standstill; not for csv:FILE)\n"
+    "                    = phase 0.40; header only for standstill and wave; not for csv:FILE)\n"
     "  --help            this text\n";
 
 /* ---- messages and output ---------------------------------------------------------------------- */
@@ -172,8 +174,9 @@ static void parse_options(const int argc, char **argv, options_t *o)
             if (strcmp(v, "standstill") == 0) o->scenario = MOTION_STANDSTILL;
             else if (strcmp(v, "walk-normal") == 0) o->scenario = MOTION_WALK_NORMAL;
             else if (strcmp(v, "walk-twist") == 0) o->scenario = MOTION_WALK_TWIST;
+            else if (strcmp(v, "wave") == 0) o->scenario = MOTION_WAVE;
             else if (strncmp(v, "csv:", 4) == 0 && v[4] != '\0') o->csv_path = v + 4;
-            else die(EXIT_USAGE, "--scenario: unknown scenario '%s' (standstill, walk-normal, walk-twist, csv:FILE)", v);
+            else die(EXIT_USAGE, "--scenario: unknown scenario '%s' (standstill, walk-normal, walk-twist, wave, csv:FILE)", v);
             if (strncmp(v, "csv:", 4) != 0) o->csv_path = NULL;
             break;
         case 1:

@@ -11,6 +11,10 @@
  * p = MOTION_STRIDES after the last stance. Per-stride period, amplitude and length blend between strides
  * with a quintic smoothstep, so every signal stays C2 across stride boundaries; dt/dp is the blended period,
  * integrated in closed form and inverted by Newton.
+ *
+ * The wave (a stick waved by hand, unlike any walk) drives the same chain with a sum of sinusoids per
+ * angle and moves the hand along one per world axis; after 3 s still it never rests again, and its
+ * strongest tone is timed so that the recording ends at that tone's fastest swing.
  */
 #include "motion.h"
 #include "rng.h"
@@ -29,6 +33,21 @@
 #define STAND_TURNED_S  2.0
 #define STAND_LAST_S    3.0
 #define STANDSTILL_S    30.0
+
+/* The wave: still, a 1.5 s fade-in, then waving to the end. */
+#define WAVE_STILL_S    3.0
+#define WAVE_FADE_S     1.5
+#define WAVE_S          90.0
+#define WAVE_FREQ_VAR   0.10        /* +- fraction, uniform per tone */
+#define WAVE_AMP_VAR    0.15
+
+/* Per angle (heading, frontal, sagittal, twist): tone amplitudes (deg) and frequencies (Hz). Tone 0 of
+ * the sagittal angle is the strongest; peak body rates come to ~4-6 rad/s, as a brisk wave. */
+static const double wave_deg[4][MOTION_WAVE_TONES] = { { 18.0, 8.0, 3.0 }, { 10.0, 5.0, 2.0 }, { 30.0, 8.0, 3.0 }, { 12.0, 5.0, 2.0 } };
+static const double wave_hz[4][MOTION_WAVE_TONES]  = { { 0.35, 0.9, 1.7 }, { 0.5, 1.1, 1.9 }, { 1.0, 0.45, 1.6 }, { 0.7, 1.3, 2.1 } };
+/* The hand's path per world axis: amplitudes (m) and frequencies (Hz); up to ~1 g of linear acceleration. */
+static const double hand_m[3][MOTION_WAVE_TONES]   = { { 0.08, 0.03, 0.008 }, { 0.07, 0.03, 0.008 }, { 0.06, 0.02, 0.008 } };
+static const double hand_hz[3][MOTION_WAVE_TONES]  = { { 0.8, 1.5, 2.3 }, { 0.6, 1.3, 2.0 }, { 1.0, 1.7, 2.5 } };
 
 /* Gait, in phase units from toe-off. */
 #define HEEL_STRIKE_P   0.40        /* swing is 40 % of the stride */
@@ -291,6 +310,34 @@ static void walk_pose(const motion_t *m, const int b, const double t, pose_t *o)
     o->bout = b + 1;
 }
 
+/* Sum of tones A sin(2 pi f (t - end) + phase) faded in by w(t); *d gets its time derivative. */
+static double tones(const double *amp, const double *hz, const double *phase, const double t, const double w,
+                    const double w_d, double *d)
+{
+    double y = 0.0, y_d = 0.0;
+    for (int k = 0; k < MOTION_WAVE_TONES; k++) {
+        const double omega = 2.0 * PI * hz[k], x = omega * (t - WAVE_S) + phase[k];
+        y += amp[k] * sin(x);
+        y_d += amp[k] * omega * cos(x);
+    }
+    *d = w_d * y + w * y_d;
+    return w * y;
+}
+
+/* The wave's pose at time t. */
+static void wave_pose(const motion_t *m, const double t, pose_t *o)
+{
+    const double x = (t - WAVE_STILL_S) / WAVE_FADE_S;
+    const double w = smooth(x), w_d = smooth_d(x) / WAVE_FADE_S;
+    o->heading = tones(m->wave.amp[0], m->wave.freq_hz[0], m->wave.phase_rad[0], t, w, w_d, &o->heading_d);
+    o->frontal = tones(m->wave.amp[1], m->wave.freq_hz[1], m->wave.phase_rad[1], t, w, w_d, &o->frontal_d);
+    o->sagittal = tones(m->wave.amp[2], m->wave.freq_hz[2], m->wave.phase_rad[2], t, w, w_d, &o->sagittal_d);
+    o->twist = tones(m->wave.amp[3], m->wave.freq_hz[3], m->wave.phase_rad[3], t, w, w_d, &o->twist_d);
+    for (int i = 0; i < 3; i++) {
+        (void)tones(m->wave.hand_m[i], m->wave.hand_hz[i], m->wave.hand_rad[i], t, w, w_d, &o->knee_vel[i]);
+    }
+}
+
 static void pose_at(const motion_t *m, const double t, pose_t *o)
 {
     o->heading = o->frontal = o->sagittal = o->twist = 0.0;
@@ -300,6 +347,10 @@ static void pose_at(const motion_t *m, const double t, pose_t *o)
     o->bout = 0;
     o->phase = -1.0;
     if (m->settings.scenario == MOTION_STANDSTILL) return;
+    if (m->settings.scenario == MOTION_WAVE) {
+        wave_pose(m, t, o);
+        return;
+    }
 
     for (int b = 0; b < MOTION_BOUTS; b++) {
         if (t >= m->bouts[b].start_s && t < m->bouts[b].knot_s[MOTION_STRIDES]) {
@@ -340,21 +391,46 @@ static void pose_kinematics(const pose_t *o, double q[4], double w[3], double ve
     for (int i = 0; i < 3; i++) vel[i] += o->knee_vel[i];
 }
 
+/* The wave's tones for one seed: amplitudes and frequencies spread about the tables, phases at random,
+ * but the strongest (sagittal tone 0) at phase 0, so the recording ends at its fastest swing. */
+static void wave_init(motion_t *m, const uint64_t seed)
+{
+    rng_t rng;
+    rng_seed(&rng, seed, RNG_STREAM_MOTION);
+    for (int a = 0; a < 4; a++) {
+        for (int k = 0; k < MOTION_WAVE_TONES; k++) {
+            m->wave.amp[a][k] = wave_deg[a][k] * DEG * (1.0 + rng_uniform_pm(&rng, WAVE_AMP_VAR));
+            m->wave.freq_hz[a][k] = wave_hz[a][k] * (1.0 + rng_uniform_pm(&rng, WAVE_FREQ_VAR));
+            m->wave.phase_rad[a][k] = 2.0 * PI * rng_uniform(&rng);
+        }
+    }
+    m->wave.phase_rad[2][0] = 0.0;
+    for (int i = 0; i < 3; i++) {
+        for (int k = 0; k < MOTION_WAVE_TONES; k++) {
+            m->wave.hand_m[i][k] = hand_m[i][k] * (1.0 + rng_uniform_pm(&rng, WAVE_AMP_VAR));
+            m->wave.hand_hz[i][k] = hand_hz[i][k] * (1.0 + rng_uniform_pm(&rng, WAVE_FREQ_VAR));
+            m->wave.hand_rad[i][k] = 2.0 * PI * rng_uniform(&rng);
+        }
+    }
+}
+
 int motion_init(motion_t *m, const motion_settings_t *s)
 {
     if (m == NULL || s == NULL) return -1;
-    if (s->scenario != MOTION_STANDSTILL && s->scenario != MOTION_WALK_NORMAL && s->scenario != MOTION_WALK_TWIST) return -1;
+    if (s->scenario != MOTION_STANDSTILL && s->scenario != MOTION_WALK_NORMAL && s->scenario != MOTION_WALK_TWIST &&
+        s->scenario != MOTION_WAVE) return -1;
     if (!(fabs(s->twist_deg) <= 45.0)) return -1;
     m->settings = *s;
     spline_init(m->key_m);
 
-    if (s->scenario == MOTION_STANDSTILL) {
-        m->duration_s = STANDSTILL_S;
-        m->turn_start_s = 2.0 * STANDSTILL_S;  /* never */
+    if (s->scenario == MOTION_STANDSTILL || s->scenario == MOTION_WAVE) {
+        m->duration_s = s->scenario == MOTION_WAVE ? WAVE_S : STANDSTILL_S;
+        m->turn_start_s = 2.0 * m->duration_s;  /* never */
         for (int b = 0; b < MOTION_BOUTS; b++) {
             m->bouts[b].start_s = 2.0 * STANDSTILL_S;
             m->bouts[b].knot_s[MOTION_STRIDES] = m->bouts[b].start_s;
         }
+        if (s->scenario == MOTION_WAVE) wave_init(m, s->seed);
         return 0;
     }
 
@@ -397,7 +473,7 @@ double motion_duration_s(const motion_t *m)
 
 int motion_get_stride(const motion_t *m, const int bout, const int stride, motion_stride_t *out)
 {
-    if (m->settings.scenario == MOTION_STANDSTILL) return -1;
+    if (m->settings.scenario == MOTION_STANDSTILL || m->settings.scenario == MOTION_WAVE) return -1;
     if (bout < 1 || bout > MOTION_BOUTS || stride < 1 || stride > MOTION_STRIDES) return -1;
     const int b = bout - 1, k = stride - 1;
     out->toe_off_s = m->bouts[b].knot_s[k];

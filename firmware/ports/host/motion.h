@@ -16,7 +16,8 @@
 typedef enum {
     MOTION_STANDSTILL = 0,   /* 30 s standing perfectly still */
     MOTION_WALK_NORMAL = 1,  /* the walking protocol, no twist in either bout */
-    MOTION_WALK_TWIST = 2    /* the habitual first bout twists the shank during swing; the second does not */
+    MOTION_WALK_TWIST = 2,   /* the habitual first bout twists the shank during swing; the second does not */
+    MOTION_WAVE = 3          /* a hand-held stick: still 3 s, then waved with no rest; the recording ends mid-swing */
 } motion_scenario_t;
 
 typedef struct {
@@ -30,6 +31,7 @@ extern const motion_settings_t motion_default_settings;  /* walk-normal, twist 1
 #define MOTION_BOUTS      2
 #define MOTION_STRIDES    15   /* strides of the instrumented leg per bout */
 #define MOTION_KEYFRAMES  11
+#define MOTION_WAVE_TONES 3    /* sinusoids per angle and per axis of the hand's path in the wave */
 
 /* Sensor position relative to the knee, sensor axes, m: below the knee, on the front of the shank. */
 #define MOTION_SENSOR_X_M (-0.10)
@@ -76,6 +78,14 @@ typedef struct {
     } bouts[MOTION_BOUTS];
     double turn_start_s;
     double duration_s;
+    struct {                                         /* the wave: per angle (heading, frontal, sagittal, */
+        double amp[4][MOTION_WAVE_TONES];            /* twist) rad, and per world axis of the hand m */
+        double freq_hz[4][MOTION_WAVE_TONES];
+        double phase_rad[4][MOTION_WAVE_TONES];
+        double hand_m[3][MOTION_WAVE_TONES];
+        double hand_hz[3][MOTION_WAVE_TONES];
+        double hand_rad[3][MOTION_WAVE_TONES];
+    } wave;
 } motion_t;
 
 int    motion_init(motion_t *m, const motion_settings_t *s);  /* 0 ok, -1 bad settings */

@@ -276,6 +276,7 @@ static int integrate_case(const motion_scenario_t sc)
 }
 static int case_integrate_twist(void) { return integrate_case(MOTION_WALK_TWIST); }
 static int case_integrate_normal(void) { return integrate_case(MOTION_WALK_NORMAL); }
+static int case_integrate_wave(void) { return integrate_case(MOTION_WAVE); }
 
 /* The specific force is a - g in sensor axes: rotating it to the world, adding g and integrating gives
  * the sensor velocity, back to 0 after each bout, and each bout travels its stride lengths along its heading. */
@@ -490,6 +491,91 @@ static int case_standstill(void)
     return motion_duration_s(&m) == 30.0 && w == 0.0 && a < 1e-6 && !walking && motion_get_stride(&m, 1, 1, &st) == -1;
 }
 
+/* The wave: still for 3 s, then no rest anywhere (every half second has a swing), brisk peaks, about 1 g
+ * of hand motion, no gait fields, and the recording's last sample in a fast swing. */
+static int case_wave_never_rests(void)
+{
+    const motion_t m = model(MOTION_WAVE, 0.0, 1);
+    const double end = motion_duration_s(&m);
+    double still_w = 0.0, still_a = 0.0, peak = 0.0, lin_max = 0.0, quietest = 1e9, window = 0.0;
+    int walking = 0;
+    double next_window = 5.0;
+    for (double t = 0.0; t <= end + 1e-9; t += 0.002) {
+        motion_truth_t tr;
+        motion_at(&m, t, &tr);
+        const double *w = tr.gyro_rad_s;
+        const double rate = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        double a[3];
+        qrot(tr.q, tr.accel_m_s2, a);
+        a[2] -= G_M_S2;
+        if (t < 2.99) {
+            still_w = fmax(still_w, rate);
+            still_a = fmax(still_a, fabs(tr.accel_m_s2[0] - G_M_S2) + fabs(tr.accel_m_s2[1]) + fabs(tr.accel_m_s2[2]));
+        }
+        if (t >= 5.0) {
+            window = fmax(window, rate);
+            if (t >= next_window + 0.5) {
+                quietest = fmin(quietest, window);
+                window = 0.0;
+                next_window += 0.5;
+            }
+        }
+        peak = fmax(peak, rate);
+        lin_max = fmax(lin_max, sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]));
+        walking |= tr.step != 0 || tr.bout != 0;
+    }
+    motion_truth_t last;
+    motion_at(&m, end, &last);
+    const double *w = last.gyro_rad_s;
+    const double end_rate = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    motion_stride_t st;
+    snprintf(detail, sizeof detail, "%.0f s; still: |w| %.2g, |f - (g,0,0)| %.2g; quietest 0.5 s after 5 s peaks at %.2f rad/s; "
+             "peak %.2f rad/s, %.1f m/s^2; last sample %.2f rad/s", end, still_w, still_a, quietest, peak, lin_max, end_rate);
+    return end == 90.0 && still_w == 0.0 && still_a < 1e-6 && quietest > 1.0 && peak > 3.0 && peak < 8.0 &&
+           lin_max > 3.0 && lin_max < 1.5 * G_M_S2 && end_rate > 2.0 && !walking && motion_get_stride(&m, 1, 1, &st) == -1;
+}
+
+/* The wave's specific force, rotated to the world with g removed, integrates to the sensor's velocity. */
+static int case_wave_accel_integrates(void)
+{
+    const motion_t m = model(MOTION_WAVE, 0.0, 2);
+    const double dt = 0.001;
+    double v[3] = { 0.0, 0.0, 0.0 }, a_prev[3] = { 0.0, 0.0, 0.0 }, err = 0.0, v_peak = 0.0;
+    const long n = (long)(motion_duration_s(&m) / dt);
+    for (long i = 0; i <= n; i++) {
+        motion_truth_t tr;
+        motion_at(&m, i * dt, &tr);
+        double a[3];
+        qrot(tr.q, tr.accel_m_s2, a);
+        a[2] -= G_M_S2;
+        for (int j = 0; j < 3; j++) {
+            if (i > 0) v[j] += 0.5 * dt * (a[j] + a_prev[j]);
+            a_prev[j] = a[j];
+            err = fmax(err, fabs(v[j] - tr.vel_m_s[j]));
+            v_peak = fmax(v_peak, fabs(tr.vel_m_s[j]));
+        }
+    }
+    snprintf(detail, sizeof detail, "max |v_int - v| %.2g m/s over %.0f s (speed up to %.2f m/s)", err, n * dt, v_peak);
+    return err < 1e-3 && v_peak > 0.3;
+}
+
+/* Seeded: a seed repeats the wave exactly, another seed waves differently but as briskly. */
+static int case_wave_seeded(void)
+{
+    const motion_t a = model(MOTION_WAVE, 0.0, 21), b = model(MOTION_WAVE, 0.0, 21), c = model(MOTION_WAVE, 0.0, 22);
+    double same = 0.0, apart = 0.0;
+    for (double t = 0.0; t < motion_duration_s(&a); t += 0.05) {
+        motion_truth_t ta, tb, tc;
+        motion_at(&a, t, &ta);
+        motion_at(&b, t, &tb);
+        motion_at(&c, t, &tc);
+        same = fmax(same, qangle(ta.q, tb.q));
+        apart = fmax(apart, qangle(ta.q, tc.q));
+    }
+    snprintf(detail, sizeof detail, "same seed %.2g rad apart, seeds 21 and 22 up to %.1f deg apart", same, apart / DEG);
+    return same < 1e-12 && apart / DEG > 10.0;
+}
+
 /* Bad settings are refused rather than modelled. */
 static int case_bad_settings(void)
 {
@@ -529,6 +615,10 @@ static const test_case_t cases[] = {
     { "seeded variability", case_variability, "strides vary with the seed but a seed reproduces the run exactly" },
     { "scenarios relate", case_scenarios_relate, "walk-twist differs from walk-normal only by the twist of bout 1" },
     { "standstill", case_standstill, "the still scenario is 30 s of exactly no motion" },
+    { "rate integrates to q (wave)", case_integrate_wave, "the wave's gyro_rad_s and q describe the same motion, like the walks'" },
+    { "wave never rests", case_wave_never_rests, "unlike a walk: one rest at the start, then motion to the last sample, as a stick waved by hand" },
+    { "wave accel integrates", case_wave_accel_integrates, "the hand's motion is in the specific force: it integrates to the sensor's velocity" },
+    { "wave seeded", case_wave_seeded, "each seed is another wave, and a seed reproduces its wave exactly" },
     { "bad settings", case_bad_settings, "impossible settings are refused, out-of-range stride queries answer -1" },
 };
 
