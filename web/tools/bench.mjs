@@ -70,7 +70,7 @@ function accuracy(args) {
       cwd: join(root, 'core-wasm'),
     });
   try {
-    say('recordings unlike BROAD: cut in motion, rests removed, long walks (issue 17)');
+    say('recordings unlike BROAD: cut in motion, rests removed, long walks, waves (issue 17)');
     cargo(['--write-derived', derived], 'the derived recordings');
     say(`VQF online and offline on ${dir} and on the derived recordings`);
     runOrFail(python, [join(web, 'bench', 'vqf_baseline.py'), dir, out], 'the VQF baseline');
