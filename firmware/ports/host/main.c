@@ -361,7 +361,7 @@ int main(int argc, char **argv)
             in.has_truth = csv.has_truth;
         } else {
             motion_truth_t tr;
-            motion_at(&motion, t, &tr);
+            motion_sample(&motion, t, 1.0 / rate, &tr);
             for (int k = 0; k < 3; k++) {
                 in.gyro_rad_s[k] = tr.gyro_rad_s[k];
                 in.accel_m_s2[k] = tr.accel_m_s2[k];

@@ -486,6 +486,27 @@ int motion_get_stride(const motion_t *m, const int bout, const int stride, motio
     return 0;
 }
 
+void motion_sample(const motion_t *m, const double t_s, const double window_s, motion_truth_t *out)
+{
+    /* 4-point Gauss-Legendre on the window: exact for polynomials of degree 7, ~1e-9 rad/s here */
+    static const double node[4] = { -0.861136311594053, -0.339981043584856, 0.339981043584856, 0.861136311594053 };
+    static const double weight[4] = { 0.347854845137454, 0.652145154862546, 0.652145154862546, 0.347854845137454 };
+    motion_at(m, t_s, out);
+    double g[3] = { 0.0, 0.0, 0.0 }, a[3] = { 0.0, 0.0, 0.0 };
+    for (int i = 0; i < 4; i++) {
+        motion_truth_t at;
+        motion_at(m, t_s - 0.5 * window_s * (1.0 - node[i]), &at);
+        for (int j = 0; j < 3; j++) {
+            g[j] += 0.5 * weight[i] * at.gyro_rad_s[j];
+            a[j] += 0.5 * weight[i] * at.accel_m_s2[j];
+        }
+    }
+    for (int j = 0; j < 3; j++) {
+        out->gyro_rad_s[j] = g[j];
+        out->accel_m_s2[j] = a[j];
+    }
+}
+
 void motion_at(const motion_t *m, const double t_s, motion_truth_t *out)
 {
     pose_t o;

@@ -91,6 +91,10 @@ typedef struct {
 int    motion_init(motion_t *m, const motion_settings_t *s);  /* 0 ok, -1 bad settings */
 double motion_duration_s(const motion_t *m);
 void   motion_at(const motion_t *m, double t_s, motion_truth_t *out);
+/* What a sensor sampling every window_s reports at t_s: the truth at t_s, but gyro_rad_s and accel_m_s2 are their
+ * means over (t_s - window_s, t_s]. The MPU-6050's low-pass (DLPF_CFG 3: 42 Hz gyro, 44 Hz accel, 4.8 / 4.9 ms
+ * delay) does much the same at 100 Hz: each sample lags the motion by about half a sample interval. */
+void   motion_sample(const motion_t *m, double t_s, double window_s, motion_truth_t *out);
 int    motion_get_stride(const motion_t *m, int bout, int stride, motion_stride_t *out);  /* 1-based; 0 ok, -1 none */
 
 #endif

@@ -576,6 +576,73 @@ static int case_wave_seeded(void)
     return same < 1e-12 && apart / DEG > 10.0;
 }
 
+/* motion_sample is the mean of the rate and the specific force over the window before t, and the truth at t. */
+static int case_sample_is_the_window_mean(void)
+{
+    const motion_t walk = model(MOTION_WALK_TWIST, 10.0, 3), wave = model(MOTION_WAVE, 0.0, 3);
+    const motion_t *models[2] = { &walk, &wave };
+    const double times[] = { 0.004, 6.01, 11.37, 23.5, 41.999 }, window = 0.01;
+    double g_err = 0.0, a_err = 0.0, q_err = 0.0;
+    for (int mi = 0; mi < 2; mi++) {
+        for (int i = 0; i < 5; i++) {
+            motion_truth_t s, at;
+            motion_sample(models[mi], times[i], window, &s);
+            motion_at(models[mi], times[i], &at);
+            double g[3] = { 0.0, 0.0, 0.0 }, a[3] = { 0.0, 0.0, 0.0 };
+            const int n = 2000;
+            for (int k = 0; k < n; k++) {
+                motion_truth_t x;
+                motion_at(models[mi], times[i] - window + (k + 0.5) * window / n, &x);
+                for (int j = 0; j < 3; j++) {
+                    g[j] += x.gyro_rad_s[j] / n;
+                    a[j] += x.accel_m_s2[j] / n;
+                }
+            }
+            for (int j = 0; j < 3; j++) {
+                g_err = fmax(g_err, fabs(s.gyro_rad_s[j] - g[j]));
+                a_err = fmax(a_err, fabs(s.accel_m_s2[j] - a[j]));
+            }
+            q_err = fmax(q_err, qangle(s.q, at.q));
+        }
+    }
+    snprintf(detail, sizeof detail, "vs a 2000-point mean: |rate| %.2g rad/s, |force| %.2g m/s^2; q is the truth at t (%.2g rad)",
+             g_err, a_err, q_err);
+    return g_err < 1e-6 && a_err < 1e-4 && q_err < 1e-12;
+}
+
+/* Sampled that way, one rotation per sample about the sample's rate (the firmware's and the core's step: the rate of
+ * sample k turns the interval that ends at t_k) takes the truth at t_(k-1) to the truth at t_k; an instantaneous
+ * rate at t_k turns it too early by half a sample, its error growing with the angular acceleration. */
+static int case_sampled_rates_follow_the_truth(void)
+{
+    const motion_t m = model(MOTION_WAVE, 0.0, 4);
+    const double dt = 0.01;
+    double err_mean = 0.0, err_now = 0.0;
+    motion_truth_t prev;
+    motion_at(&m, 0.0, &prev);
+    const long n = (long)(motion_duration_s(&m) / dt);
+    for (long k = 1; k <= n; k++) {
+        motion_truth_t s, at;
+        motion_sample(&m, k * dt, dt, &s);
+        motion_at(&m, k * dt, &at);
+        const double *ws[2] = { s.gyro_rad_s, at.gyro_rad_s };
+        double *errs[2] = { &err_mean, &err_now };
+        for (int v = 0; v < 2; v++) {
+            const double *w = ws[v];
+            const double rate = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), half = 0.5 * rate * dt;
+            const double f = rate > 0.0 ? sin(half) / rate : 0.0;
+            const double e[4] = { cos(half), f * w[0], f * w[1], f * w[2] };
+            double q[4];
+            qmul(prev.q, e, q);
+            *errs[v] = fmax(*errs[v], qangle(q, at.q));
+        }
+        prev = at;
+    }
+    snprintf(detail, sizeof detail, "wave at 100 Hz, worst one-step error from the truth: window means %.2g deg, instantaneous "
+             "rates %.2g deg", err_mean / DEG, err_now / DEG);
+    return err_mean < 0.01 * err_now;
+}
+
 /* Bad settings are refused rather than modelled. */
 static int case_bad_settings(void)
 {
@@ -619,6 +686,8 @@ static const test_case_t cases[] = {
     { "wave never rests", case_wave_never_rests, "unlike a walk: one rest at the start, then motion to the last sample, as a stick waved by hand" },
     { "wave accel integrates", case_wave_accel_integrates, "the hand's motion is in the specific force: it integrates to the sensor's velocity" },
     { "wave seeded", case_wave_seeded, "each seed is another wave, and a seed reproduces its wave exactly" },
+    { "sample = window mean", case_sample_is_the_window_mean, "a sample is the sensor's low-passed reading over its interval, not an instant" },
+    { "sampled rates follow the truth", case_sampled_rates_follow_the_truth, "so the sim's truth and its samples agree on when a rate acts, as a real sensor's do" },
     { "bad settings", case_bad_settings, "impossible settings are refused, out-of-range stride queries answer -1" },
 };
 

@@ -89,7 +89,7 @@ EXPORT(demo_step) int32_t demo_step(const uint32_t n)
             motion_start_s = t_s;
         }
         motion_truth_t tr;
-        motion_at(&motion, t_s - motion_start_s, &tr);
+        motion_sample(&motion, t_s - motion_start_s, 1.0 / DEMO_RATE_HZ, &tr);
         int16_t g[3], a[3];
         sensor_read(&sensor, tr.gyro_rad_s, tr.accel_m_s2, g, a);
         const uint32_t time_us = (uint32_t)((sample_index * 1000000u / DEMO_RATE_HZ) & 0xFFFFFFFFu);
