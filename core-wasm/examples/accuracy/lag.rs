@@ -4,10 +4,21 @@
 //! - The reference's body rate at sample k is the central difference to_rotvec(q[k-1]^-1 q[k+1]) / (t[k+1] -
 //!   t[k-1]), in the sensor frame like the gyro, and centred on t[k], so it adds no shift of its own.
 //! - Lag L > 0: the reference is late; its sample k + L shows the attitude the IMU had at sample k.
-//! - [`aligned`] resamples the reference at k + L (normalised linear interpolation between the two neighbours),
-//!   so that every method's estimate can be scored against the same, time-aligned reference.
+//! - [`aligned`] resamples the reference at a shift (normalised linear interpolation between the two neighbours),
+//!   so that every method's estimate can be scored against the same, time-aligned reference; [`scoring_shift`]
+//!   says which shift a lag calls for.
 use crate::Trial;
 use pitatto_core::attitude::{dot, Quat, Vec3};
+
+/// Every method here (the core's one-sine step, VQF's too) turns the interval that ends at sample k by sample k's
+/// rate: it takes that rate for the interval's mean, centred half a sample before t_k. A gyro timed just so (as a
+/// sensor's low-pass makes it) measures a lag of -0.5 samples, and its estimates need no shift at all.
+pub const STEP_CENTRE_SAMPLES: f64 = 0.5;
+
+/// The shift (samples) at which to score the estimates of a recording whose gyro-to-reference lag is `lag`.
+pub fn scoring_shift(lag: f64) -> f64 {
+    lag + STEP_CENTRE_SAMPLES
+}
 
 /// Largest shift searched each way, in seconds.
 pub const MAX_LAG_S: f64 = 0.1;
@@ -192,6 +203,57 @@ mod tests {
             // linear interpolation of a rotation turning at <= ~10 rad/s over 10 ms: well under 0.1 deg
             assert!(worst.to_degrees() < 0.1, "{why}: worst error {:.4} deg", worst.to_degrees());
             assert!(shifted[..shifted.len() - 3].iter().all(|q| q.is_some()), "{why}: a sample lost its reference");
+        }
+    }
+
+    /// `recording`, but each gyro sample is the mean rate over the interval before it, as a sensor's low-pass gives.
+    fn interval_mean_recording(fs_hz: f64, lag: f64) -> (Vec<f64>, Vec<Vec3>, Vec<Option<Quat>>) {
+        let (t, _, qref) = recording(fs_hz, lag, false);
+        let gyro = t
+            .iter()
+            .map(|&s| {
+                let mut m = [0.0; 3];
+                for j in 0..32 {
+                    let r = body_rate(s - (j as f64 + 0.5) / 32.0 / fs_hz);
+                    (0..3).for_each(|a| m[a] += r[a] / 32.0);
+                }
+                m
+            })
+            .collect();
+        (t, gyro, qref)
+    }
+
+    #[test]
+    fn estimates_are_scored_at_the_lag_plus_half_a_sample() {
+        let rows: [(f64, f64, &str); 3] = [
+            (0.0, 100.0, "a gyro timed as the step expects: measured -0.5, scored unshifted"),
+            (1.0, 100.0, "a reference a sample late on top of that"),
+            (-0.69, 285.7, "BROAD's rate and measured lag (-1.19 = -0.69 - 0.5)"),
+        ];
+        for (late, fs, why) in rows {
+            let (t, gyro, qref) = interval_mean_recording(fs, late);
+            let (lag, _) = lag_samples(&gyro, &reference_rate(&t, &qref), 20).expect(why);
+            assert!((lag - (late - 0.5)).abs() < 0.1, "{why}: measured {lag:.3}, expected {:.3}", late - 0.5);
+            // the step every method takes, exactly: q_k = q_(k-1) exp(w_k / fs)
+            let mut q = truth(0.0);
+            let estimate: Vec<Quat> = (0..t.len())
+                .map(|k| {
+                    if k > 0 {
+                        q = q.mul(Quat::from_rotvec(gyro[k].map(|w| w / fs))).normalised();
+                    }
+                    q
+                })
+                .collect();
+            let worst = |shift: f64| {
+                shifted_reference(&qref, shift)
+                    .iter()
+                    .zip(&estimate)
+                    .filter_map(|(r, e)| r.map(|r| r.conj().mul(*e).angle().to_degrees()))
+                    .fold(0.0, f64::max)
+            };
+            let (fair, raw) = (worst(scoring_shift(lag)), worst(lag));
+            assert!(fair < 0.1, "{why}: scored at lag + 0.5 the exact step is off by {fair:.3} deg");
+            assert!(raw > 5.0 * fair, "{why}: scored at the lag alone it should be half a sample off ({raw:.3} deg)");
         }
     }
 

@@ -7,7 +7,8 @@
 //! long walks with `--sim PATH`), with a per-trial count of where offline is worse than online.
 //! `--write-derived DIR` writes those recordings as CSV (for the VQF baseline) and exits.
 //! Last comes a second scoring of the same estimates, after the published one and apart from it: each recording's
-//! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone (lag.rs).
+//! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone, plus the half
+//! sample by which every method's step centres a rate before its sample (lag.rs).
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
@@ -339,7 +340,8 @@ fn main() {
     }
     println!("BROAD (Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0): {} trials from {data}", trials.len());
     let lags: Vec<Option<(f64, f64, f64)>> = trials.iter().map(lag::measure).collect();
-    let aligned: Vec<Trial> = trials.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, |l| l.0))).collect();
+    let aligned: Vec<Trial> =
+        trials.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, |l| lag::scoring_shift(l.0)))).collect();
     let mut per: Vec<(String, Vec<Metrics>)> = Vec::new();
     let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
     for m in &modes {
@@ -461,8 +463,10 @@ fn aligned_section(
 ) {
     println!("\n# ALIGNED YARDSTICK (a second scoring, not the evaluation above)");
     println!(
-        "Each recording's reference is resampled at k + lag (interpolated), the same for every method, VQF included."
+        "Each recording's reference is resampled at k + lag + 0.5 (interpolated), the same for every method, VQF included:"
     );
+    println!("every method turns the interval that ends at sample k by sample k's rate, so a gyro timed just as that");
+    println!("step expects measures a lag of -0.5 and needs no shift.");
     println!(
         "The lag is measured without any estimator: the gyro's rate cross-correlated with the reference's body rate"
     );
@@ -543,8 +547,10 @@ fn derived_table<'a>(title: &str, set: &[Trial], base: &Params, vqf: &str, has_v
     if has_vqf {
         modes.extend(["vqf-online", "vqf-offline"]);
     }
-    let lags: Vec<f64> = set.iter().map(|t| lag::measure(t).map_or(0.0, |l| l.0)).collect();
-    let aligned: Vec<Trial> = set.iter().zip(&lags).map(|(t, &l)| lag::aligned(t, l)).collect();
+    let lags: Vec<Option<f64>> = set.iter().map(|t| lag::measure(t).map(|l| l.0)).collect();
+    let aligned: Vec<Trial> =
+        set.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, lag::scoring_shift))).collect();
+    let lags: Vec<f64> = lags.iter().map(|l| l.unwrap_or(0.0)).collect();
     let mut per: Vec<Vec<Metrics>> = Vec::new();
     let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
     for m in &modes {
