@@ -28,6 +28,7 @@ use pitatto_core::reconstruct::{reconstruct, BiasMode, Mode, Params, Sample};
 use std::io::Read;
 
 mod derive;
+mod gyrofit;
 mod lag;
 
 pub struct Trial {
@@ -443,6 +444,43 @@ fn main() {
         derived_aligned.push(derived_table(title, set, &base, &vqf, has_vqf));
     }
     aligned_section(&trials, &lags, &modes, &per_aligned, &derived, &derived_aligned);
+    gyro_section(&aligned);
+}
+
+/// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix (gyrofit.rs): a diagnostic of the
+/// sensor and the yardstick, printed after everything else; no estimator reads it.
+fn gyro_section(aligned: &[Trial]) {
+    println!("\n# GYRO AGAINST THE REFERENCE (a diagnostic, not an evaluation)");
+    println!(
+        "Least squares w_ref = M w_gyro + c, both rates averaged over {} s, the reference lag-aligned; M - I as scale",
+        gyrofit::WINDOW_S
+    );
+    println!("(diagonal, %), symmetric cross-axis terms (%), and its antisymmetric part as a rotation (deg).");
+    println!(
+        "{:40} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6}",
+        "trial", "sx", "sy", "sz", "xy", "xz", "yz", "rx", "ry", "rz"
+    );
+    for tr in aligned {
+        match gyrofit::measure(tr) {
+            Some(f) => {
+                let (s, c, r) = (f.scale(), f.cross(), f.rotation_deg());
+                println!(
+                    "{:40} {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2}",
+                    tr.name,
+                    100.0 * s[0],
+                    100.0 * s[1],
+                    100.0 * s[2],
+                    100.0 * c[0],
+                    100.0 * c[1],
+                    100.0 * c[2],
+                    r[0],
+                    r[1],
+                    r[2]
+                );
+            }
+            None => println!("{:40} no fit (too few samples with a reference, or no turn about some axis)", tr.name),
+        }
+    }
 }
 
 /// One set's modes, their metrics against the lag-aligned reference, and each recording's lag (samples).
