@@ -9,7 +9,7 @@
 //!   symmetric gain only; a rotation of the gyro against the accelerometer it cannot learn.
 use crate::lag::reference_rate;
 use crate::Trial;
-use pitatto_core::attitude::Vec3;
+use pitatto_core::attitude::{Quat, Vec3};
 
 /// Length of the centred window both rates are averaged over before the fit, s.
 pub const WINDOW_S: f64 = 0.5;
@@ -65,26 +65,26 @@ fn averaged(x: &[Option<Vec3>], w: usize) -> Vec<Option<Vec3>> {
         .collect()
 }
 
-/// Solve the 4x4 system a x = b (Gaussian elimination with partial pivoting); `None` if singular.
-fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
-    for c in 0..4 {
-        let p = (c..4).max_by(|&i, &j| a[i][c].abs().partial_cmp(&a[j][c].abs()).unwrap())?;
+/// Solve the N x N system a x = b (Gaussian elimination with partial pivoting); `None` if singular.
+fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
+    for c in 0..N {
+        let p = (c..N).max_by(|&i, &j| a[i][c].abs().partial_cmp(&a[j][c].abs()).unwrap())?;
         if a[p][c].abs() < 1e-12 {
             return None;
         }
         a.swap(c, p);
         b.swap(c, p);
-        for r in c + 1..4 {
+        for r in c + 1..N {
             let f = a[r][c] / a[c][c];
-            for j in c..4 {
+            for j in c..N {
                 a[r][j] -= f * a[c][j];
             }
             b[r] -= f * b[c];
         }
     }
-    let mut x = [0.0; 4];
-    for c in (0..4).rev() {
-        let s: f64 = (c + 1..4).map(|j| a[c][j] * x[j]).sum();
+    let mut x = [0.0; N];
+    for c in (0..N).rev() {
+        let s: f64 = (c + 1..N).map(|j| a[c][j] * x[j]).sum();
         x[c] = (b[c] - s) / a[c][c];
     }
     Some(x)
@@ -110,7 +110,7 @@ pub fn fit(gyro: &[Vec3], reference: &[Option<Vec3>], w: usize) -> Option<Fit> {
     }
     let mut fit = Fit { m: [[0.0; 3]; 3], offset: [0.0; 3] };
     for o in 0..3 {
-        let x = solve4(a, b[o])?;
+        let x = solve(a, b[o])?;
         fit.m[o] = [x[0], x[1], x[2]];
         fit.offset[o] = x[3];
     }
@@ -119,17 +119,85 @@ pub fn fit(gyro: &[Vec3], reference: &[Option<Vec3>], w: usize) -> Option<Fit> {
 
 /// A recording's fit against its own (already aligned) reference.
 pub fn measure(tr: &Trial) -> Option<Fit> {
+    let gyro: Vec<Vec3> = tr.samples.iter().map(|s| s.gyro_rad_s).collect();
+    fit(&gyro, &reference_rate(&tr.t, &tr.qref), window(tr))
+}
+
+/// `WINDOW_S` in samples (odd) at the recording's median interval.
+fn window(tr: &Trial) -> usize {
     let mut d: Vec<f64> = tr.t.windows(2).map(|w| w[1] - w[0]).collect();
     d.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let w = 2 * ((0.5 * WINDOW_S / d[d.len() / 2]).round() as usize) + 1;
+    2 * ((0.5 * WINDOW_S / d[d.len() / 2]).round() as usize) + 1
+}
+
+/// A reference mount that bends under load: the optical body turns against the IMU by theta = (-cx a_y, cy a_x, 0)
+/// (sensor frame, a the specific force), as a lever along the sensor's z axis does; rad per m/s^2. Fitted from the
+/// rates: w_ref = M w_gyro + c + d(theta)/dt, x and y axes each with its own coefficient, after the same window.
+pub fn compliance(t: &[f64], gyro: &[Vec3], acc: &[Vec3], reference: &[Option<Vec3>], w: usize) -> Option<(f64, f64)> {
+    let n = t.len();
+    let jerk: Vec<Option<Vec3>> = (0..n)
+        .map(|k| {
+            if k == 0 || k + 1 >= n {
+                return None;
+            }
+            let dt = t[k + 1] - t[k - 1];
+            Some([0, 1, 2].map(|i| (acc[k + 1][i] - acc[k - 1][i]) / dt))
+        })
+        .collect();
+    let g = averaged(&gyro.iter().map(|&v| Some(v)).collect::<Vec<_>>(), w);
+    let (r, j) = (averaged(reference, w), averaged(&jerk, w));
+    let mut c = [0.0; 2];
+    for (o, c) in c.iter_mut().enumerate() {
+        let (mut a, mut b) = ([[0.0; 5]; 5], [0.0; 5]);
+        for k in 0..n {
+            let (Some(g), Some(r), Some(j)) = (g[k], r[k], j[k]) else { continue };
+            let x = [g[0], g[1], g[2], 1.0, if o == 0 { -j[1] } else { j[0] }];
+            for p in 0..5 {
+                for q in 0..5 {
+                    a[p][q] += x[p] * x[q];
+                }
+                b[p] += x[p] * r[o];
+            }
+        }
+        *c = solve(a, b)?[4];
+    }
+    Some((c[0], c[1]))
+}
+
+/// A recording's compliance against its own (already aligned) reference.
+pub fn measure_compliance(tr: &Trial) -> Option<(f64, f64)> {
     let gyro: Vec<Vec3> = tr.samples.iter().map(|s| s.gyro_rad_s).collect();
-    fit(&gyro, &reference_rate(&tr.t, &tr.qref), w)
+    let acc: Vec<Vec3> = tr.samples.iter().map(|s| s.acc_m_s2).collect();
+    compliance(&tr.t, &gyro, &acc, &reference_rate(&tr.t, &tr.qref), window(tr))
+}
+
+/// The reference with the bending of `c` (see [`compliance`]) taken off: q_ref exp(-theta), theta measured from the
+/// load at the initial rest (the mean specific force over the samples before the first moving one), where the
+/// reference was set to the IMU's frame.
+pub fn unbent(tr: &Trial, c: (f64, f64)) -> Trial {
+    let first = tr.moving.iter().position(|&m| m).unwrap_or(tr.t.len()).max(1);
+    let mut a0 = [0.0; 3];
+    for s in &tr.samples[..first] {
+        for i in 0..3 {
+            a0[i] += s.acc_m_s2[i] / first as f64;
+        }
+    }
+    let qref = tr
+        .qref
+        .iter()
+        .zip(&tr.samples)
+        .map(|(q, s)| {
+            let a = [s.acc_m_s2[0] - a0[0], s.acc_m_s2[1] - a0[1]];
+            q.map(|q| q.mul(Quat::from_rotvec([c.0 * a[1], -c.1 * a[0], 0.0])))
+        })
+        .collect();
+    Trial { name: tr.name.clone(), t: tr.t.clone(), samples: tr.samples.clone(), qref, moving: tr.moving.clone() }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pitatto_core::attitude::Quat;
+    use pitatto_core::reconstruct::Sample;
 
     /// A tumble about all three axes (0.3-2.1 Hz) at BROAD's 285.7 Hz for 60 s: reference attitudes, and the gyro that
     /// measures their body rate through `m` (gyro = m^-1 w) plus `offset`; optical dropouts if `gaps`; with `vib`, a
@@ -234,6 +302,69 @@ mod tests {
         // the split: a pure rotation is all rotation, no scale, no cross term
         let f = Fit { m: [[1.0, 0.0, r], [0.0, 1.0, 0.0], [-r, 0.0, 1.0]], offset: [0.0; 3] };
         assert!((f.rotation_deg()[1] - 1.0).abs() < 1e-12 && f.cross() == [0.0; 3] && f.scale() == [0.0; 3]);
+    }
+
+    /// The tumble of `recording` with an exact gyro, and a specific force that swings at 0.8 and 1.9 Hz (up to
+    /// 25 m/s^2, sensor frame, 3 s of rest first), seen by a reference whose mount bends by `c` (see `compliance`).
+    fn bending(c: (f64, f64)) -> Trial {
+        use std::f64::consts::PI;
+        let i3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let (t, gyro, truth) = recording(i3, [0.0; 3], false, false);
+        let acc = |s: f64| {
+            let on = if s < 3.0 { 0.0 } else { 1.0 };
+            [
+                on * 15.0 * (2.0 * PI * 0.8 * s).sin() + 0.2,
+                on * 10.0 * (2.0 * PI * 1.9 * s + 1.0).sin() - 0.1,
+                9.81 + on * 5.0 * (2.0 * PI * 1.3 * s).cos(),
+            ]
+        };
+        let samples: Vec<Sample> =
+            t.iter().zip(&gyro).map(|(&s, &g)| Sample { time_s: s, gyro_rad_s: g, acc_m_s2: acc(s) }).collect();
+        let a0 = acc(0.0);
+        let qref = truth
+            .iter()
+            .zip(&samples)
+            .map(|(q, s)| {
+                let a = [s.acc_m_s2[0] - a0[0], s.acc_m_s2[1] - a0[1]];
+                q.map(|q| q.mul(Quat::from_rotvec([-c.0 * a[1], c.1 * a[0], 0.0])))
+            })
+            .collect();
+        let moving = t.iter().map(|&s| s >= 3.0).collect();
+        Trial { name: "bending".into(), t, samples, qref, moving }
+    }
+
+    #[test]
+    fn recovers_a_bending_mount_and_takes_it_off() {
+        let d = |x: f64| x.to_radians();
+        let rows: [((f64, f64), &str); 3] = [
+            ((0.0, 0.0), "a stiff mount: no bending, and the reference is left as it is"),
+            ((d(0.045), d(0.022)), "BROAD's slow translation A: 2.2 and 1.1 deg at 5 g"),
+            ((d(-0.03), 0.0), "one axis only, bending the other way: the sign is kept"),
+        ];
+        for (c, why) in rows {
+            let tr = bending(c);
+            let (cx, cy) = measure_compliance(&tr).expect(why);
+            assert!(
+                (cx - c.0).abs() < d(0.001) && (cy - c.1).abs() < d(0.001),
+                "{why}: fitted ({:.4}, {:.4}) deg per m/s^2",
+                cx.to_degrees(),
+                cy.to_degrees()
+            );
+            // the unbent reference is the IMU's attitude again
+            let straight = unbent(&tr, (cx, cy));
+            let (_, _, truth) = recording([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [0.0; 3], false, false);
+            let worst = straight
+                .qref
+                .iter()
+                .zip(&truth)
+                .map(|(a, b)| a.unwrap().conj().mul(b.unwrap()).angle())
+                .fold(0.0, f64::max);
+            assert!(
+                worst.to_degrees() < 0.02,
+                "{why}: unbent reference {:.4} deg from the IMU's attitude",
+                worst.to_degrees()
+            );
+        }
     }
 
     #[test]

@@ -341,17 +341,22 @@ fn main() {
     println!("BROAD (Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0): {} trials from {data}", trials.len());
     let lags: Vec<Option<(f64, f64, f64)>> = trials.iter().map(lag::measure).collect();
     let aligned: Vec<Trial> = trials.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, |l| l.0))).collect();
+    let bends: Vec<Option<(f64, f64)>> = aligned.iter().map(gyrofit::measure_compliance).collect();
+    let unbent: Vec<Trial> =
+        aligned.iter().zip(&bends).map(|(a, c)| gyrofit::unbent(a, c.unwrap_or((0.0, 0.0)))).collect();
     let mut per: Vec<(String, Vec<Metrics>)> = Vec::new();
-    let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
+    let (mut per_aligned, mut per_unbent): (Vec<Vec<Metrics>>, Vec<Vec<Metrics>>) = (Vec::new(), Vec::new());
     for m in &modes {
-        let (mut ms, mut al) = (Vec::new(), Vec::new());
-        for (t, a) in trials.iter().zip(&aligned) {
+        let (mut ms, mut al, mut ub) = (Vec::new(), Vec::new(), Vec::new());
+        for ((t, a), u) in trials.iter().zip(&aligned).zip(&unbent) {
             let q = run_mode(m, t, &base, &vqf);
             ms.push(metrics(t, &q));
             al.push(metrics(a, &q));
+            ub.push(metrics(u, &q));
         }
         per.push((m.clone(), ms));
         per_aligned.push(al);
+        per_unbent.push(ub);
     }
     let mean = |ms: &[Metrics], f: &dyn Fn(&Metrics) -> f64, sel: &dyn Fn(usize) -> bool| {
         let v: Vec<f64> = ms.iter().enumerate().filter(|(i, _)| sel(*i)).map(|(_, x)| f(x)).collect();
@@ -439,17 +444,34 @@ fn main() {
         m("vqf-offline", &inc).map(|v| 0.9 * v),
     );
     let has_vqf = !vqf.is_empty();
-    let mut derived_aligned = Vec::new();
+    let (mut derived_aligned, mut derived_unbent) = (Vec::new(), Vec::new());
     for (title, set) in &derived {
-        derived_aligned.push(derived_table(title, set, &base, &vqf, has_vqf));
+        let (scored, unbent) = derived_table(title, set, &base, &vqf, has_vqf);
+        derived_aligned.push(scored);
+        derived_unbent.push(unbent);
     }
     aligned_section(&trials, &lags, &modes, &per_aligned, &derived, &derived_aligned);
-    gyro_section(&aligned);
+    let names: Vec<&str> = modes.iter().map(|m| m.as_str()).collect();
+    gyro_section(&aligned, &bends, &unbent, &names, &per_unbent);
+    for ((title, set), ((modes, _, _), (unbent, per))) in
+        derived.iter().zip(derived_aligned.iter().zip(&derived_unbent))
+    {
+        if !set.is_empty() {
+            print_set(&format!("{title}, aligned, the mount's bending taken off"), unbent, modes, per, false, false);
+        }
+    }
 }
 
-/// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix (gyrofit.rs): a diagnostic of the
-/// sensor and the yardstick, printed after everything else; no estimator reads it.
-fn gyro_section(aligned: &[Trial]) {
+/// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix, and the reference mount's bending
+/// under load (gyrofit.rs): a diagnostic of the sensor and the yardstick, printed after everything else; no estimator
+/// reads it. Then a third scoring of the same estimates against the aligned reference with that bending taken off.
+fn gyro_section(
+    aligned: &[Trial],
+    bends: &[Option<(f64, f64)>],
+    unbent: &[Trial],
+    modes: &[&str],
+    per_unbent: &[Vec<Metrics>],
+) {
     println!("\n# GYRO AGAINST THE REFERENCE (a diagnostic, not an evaluation)");
     println!(
         "Least squares w_ref = M w_gyro + c, both rates averaged over {} s, the reference lag-aligned; M - I as scale",
@@ -481,6 +503,30 @@ fn gyro_section(aligned: &[Trial]) {
             None => println!("{:40} no fit (too few samples with a reference, or no turn about some axis)", tr.name),
         }
     }
+    println!("\n## The reference mount's bending under load, per BROAD trial");
+    println!("Fitted with M: w_ref = M w_gyro + c + d(theta)/dt, theta = (-cx a_y, cy a_x, 0) (sensor frame, a the");
+    println!("specific force): the optical body turning against the IMU as a lever along z bends; deg per m/s^2.");
+    println!("{:40} {:>8} {:>8} | {:>10}", "trial", "cx", "cy", "at 5 g deg");
+    for (tr, c) in aligned.iter().zip(bends) {
+        match c {
+            Some((cx, cy)) => println!(
+                "{:40} {:8.4} {:8.4} | {:10.2}",
+                tr.name,
+                cx.to_degrees(),
+                cy.to_degrees(),
+                5.0 * 9.81 * cx.abs().max(cy.abs()).to_degrees()
+            ),
+            None => println!("{:40} no fit", tr.name),
+        }
+    }
+    print_set(
+        "BROAD whole trials, aligned, the mount's bending taken off the reference",
+        unbent,
+        modes,
+        per_unbent,
+        false,
+        false,
+    );
 }
 
 /// One set's modes, their metrics against the lag-aligned reference, and each recording's lag (samples).
@@ -569,27 +615,38 @@ fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)
 /// Means per mode on one derived set, then, per trial, where 6d offline is worse than 6d online. Returns the same
 /// estimates scored against each recording's lag-aligned reference, and those lags (samples), for
 /// [`aligned_section`].
-fn derived_table<'a>(title: &str, set: &[Trial], base: &Params, vqf: &str, has_vqf: bool) -> Scored<'a> {
+/// Also returns the recordings with their aligned reference unbent (gyrofit.rs) and the metrics against them.
+fn derived_table<'a>(
+    title: &str,
+    set: &[Trial],
+    base: &Params,
+    vqf: &str,
+    has_vqf: bool,
+) -> (Scored<'a>, (Vec<Trial>, Vec<Vec<Metrics>>)) {
     let mut modes = vec!["gyro-exact-auto", "6d", "6d-offline"];
     if has_vqf {
         modes.extend(["vqf-online", "vqf-offline"]);
     }
     let lags: Vec<f64> = set.iter().map(|t| lag::measure(t).map_or(0.0, |l| l.0)).collect();
     let aligned: Vec<Trial> = set.iter().zip(&lags).map(|(t, &l)| lag::aligned(t, l)).collect();
+    let unbent: Vec<Trial> =
+        aligned.iter().map(|a| gyrofit::unbent(a, gyrofit::measure_compliance(a).unwrap_or((0.0, 0.0)))).collect();
     let mut per: Vec<Vec<Metrics>> = Vec::new();
-    let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
+    let (mut per_aligned, mut per_unbent): (Vec<Vec<Metrics>>, Vec<Vec<Metrics>>) = (Vec::new(), Vec::new());
     for m in &modes {
-        let (mut ms, mut al) = (Vec::new(), Vec::new());
-        for (t, a) in set.iter().zip(&aligned) {
+        let (mut ms, mut al, mut ub) = (Vec::new(), Vec::new(), Vec::new());
+        for ((t, a), u) in set.iter().zip(&aligned).zip(&unbent) {
             let q = run_mode(m, t, base, vqf);
             ms.push(metrics(t, &q));
             al.push(metrics(a, &q));
+            ub.push(metrics(u, &q));
         }
         per.push(ms);
         per_aligned.push(al);
+        per_unbent.push(ub);
     }
     print_set(title, set, &modes, &per, true, has_vqf);
-    (modes, per_aligned, lags)
+    ((modes, per_aligned, lags), (unbent, per_unbent))
 }
 
 /// The table of means per mode on one set, then, per trial, where 6d offline is worse than 6d online; with
