@@ -8,6 +8,8 @@
 //! `--write-derived DIR` writes those recordings as CSV (for the VQF baseline) and exits.
 //! Last comes a second scoring of the same estimates, after the published one and apart from it: each recording's
 //! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone (lag.rs).
+//! After it, the gyro against each aligned reference (gyrofit.rs): a 3x3 fit, the reference mount's bending under
+//! load, and a third scoring of the same estimates against the aligned reference with that bending taken off.
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
