@@ -9,6 +9,8 @@
 //! Last comes a second scoring of the same estimates, after the published one and apart from it: each recording's
 //! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone, plus the half
 //! sample by which every method's step centres a rate before its sample (lag.rs).
+//! After it, the gyro against each lag-aligned reference (gyrofit.rs): a 3x3 fit, the reference mount's bending under
+//! load, and a third scoring of the same estimates against the aligned reference with that bending taken off.
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
@@ -29,6 +31,7 @@ use pitatto_core::reconstruct::{reconstruct, BiasMode, Mode, Params, Sample};
 use std::io::Read;
 
 mod derive;
+mod gyrofit;
 mod lag;
 
 pub struct Trial {
@@ -342,17 +345,25 @@ fn main() {
     let lags: Vec<Option<(f64, f64, f64)>> = trials.iter().map(lag::measure).collect();
     let aligned: Vec<Trial> =
         trials.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, |l| lag::scoring_shift(l.0)))).collect();
+    // the gyro against the reference at the lag itself, where the two rates match (gyrofit.rs)
+    let rate_aligned: Vec<Trial> =
+        trials.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, |l| l.0))).collect();
+    let bends: Vec<Option<(f64, f64)>> = rate_aligned.iter().map(gyrofit::measure_compliance).collect();
+    let unbent: Vec<Trial> =
+        aligned.iter().zip(&bends).map(|(a, c)| gyrofit::unbent(a, c.unwrap_or((0.0, 0.0)))).collect();
     let mut per: Vec<(String, Vec<Metrics>)> = Vec::new();
-    let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
+    let (mut per_aligned, mut per_unbent): (Vec<Vec<Metrics>>, Vec<Vec<Metrics>>) = (Vec::new(), Vec::new());
     for m in &modes {
-        let (mut ms, mut al) = (Vec::new(), Vec::new());
-        for (t, a) in trials.iter().zip(&aligned) {
+        let (mut ms, mut al, mut ub) = (Vec::new(), Vec::new(), Vec::new());
+        for ((t, a), u) in trials.iter().zip(&aligned).zip(&unbent) {
             let q = run_mode(m, t, &base, &vqf);
             ms.push(metrics(t, &q));
             al.push(metrics(a, &q));
+            ub.push(metrics(u, &q));
         }
         per.push((m.clone(), ms));
         per_aligned.push(al);
+        per_unbent.push(ub);
     }
     let mean = |ms: &[Metrics], f: &dyn Fn(&Metrics) -> f64, sel: &dyn Fn(usize) -> bool| {
         let v: Vec<f64> = ms.iter().enumerate().filter(|(i, _)| sel(*i)).map(|(_, x)| f(x)).collect();
@@ -440,19 +451,97 @@ fn main() {
         m("vqf-offline", &inc).map(|v| 0.9 * v),
     );
     let has_vqf = !vqf.is_empty();
-    let mut derived_aligned = Vec::new();
+    let (mut derived_aligned, mut derived_unbent) = (Vec::new(), Vec::new());
     for (title, set) in &derived {
-        derived_aligned.push(derived_table(title, set, &base, &vqf, has_vqf));
+        let (scored, unbent) = derived_table(title, set, &base, &vqf, has_vqf);
+        derived_aligned.push(scored);
+        derived_unbent.push(unbent);
     }
     aligned_section(&trials, &lags, &modes, &per_aligned, &derived, &derived_aligned);
+    let names: Vec<&str> = modes.iter().map(|m| m.as_str()).collect();
+    gyro_section(&rate_aligned, &bends, &unbent, &names, &per_unbent);
+    for ((title, set), ((modes, _, _), (unbent, per))) in
+        derived.iter().zip(derived_aligned.iter().zip(&derived_unbent))
+    {
+        if !set.is_empty() {
+            print_set(&format!("{title}, aligned, the mount's bending taken off"), unbent, modes, per, false, false);
+        }
+    }
+}
+
+/// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix, and the reference mount's bending
+/// under load (gyrofit.rs): a diagnostic of the sensor and the yardstick, printed after everything else; no estimator
+/// reads it. Then a third scoring of the same estimates against the aligned reference with that bending taken off.
+fn gyro_section(
+    aligned: &[Trial],
+    bends: &[Option<(f64, f64)>],
+    unbent: &[Trial],
+    modes: &[&str],
+    per_unbent: &[Vec<Metrics>],
+) {
+    println!("\n# GYRO AGAINST THE REFERENCE (a diagnostic, not an evaluation)");
+    println!(
+        "Least squares w_ref = M w_gyro + c, both rates averaged over {} s, the reference at the lag; M - I as scale",
+        gyrofit::WINDOW_S
+    );
+    println!("(diagonal, %), symmetric cross-axis terms (%), and its antisymmetric part as a rotation (deg).");
+    println!(
+        "{:40} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6}",
+        "trial", "sx", "sy", "sz", "xy", "xz", "yz", "rx", "ry", "rz"
+    );
+    for tr in aligned {
+        match gyrofit::measure(tr) {
+            Some(f) => {
+                let (s, c, r) = (f.scale(), f.cross(), f.rotation_deg());
+                println!(
+                    "{:40} {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2} | {:6.2} {:6.2} {:6.2}",
+                    tr.name,
+                    100.0 * s[0],
+                    100.0 * s[1],
+                    100.0 * s[2],
+                    100.0 * c[0],
+                    100.0 * c[1],
+                    100.0 * c[2],
+                    r[0],
+                    r[1],
+                    r[2]
+                );
+            }
+            None => println!("{:40} no fit (too few samples with a reference, or no turn about some axis)", tr.name),
+        }
+    }
+    println!("\n## The reference mount's bending under load, per BROAD trial");
+    println!("Fitted with M: w_ref = M w_gyro + c + d(theta)/dt, theta = (-cx a_y, cy a_x, 0) (sensor frame, a the");
+    println!("specific force): the optical body turning against the IMU as a lever along z bends; deg per m/s^2.");
+    println!("{:40} {:>8} {:>8} | {:>10}", "trial", "cx", "cy", "at 5 g deg");
+    for (tr, c) in aligned.iter().zip(bends) {
+        match c {
+            Some((cx, cy)) => println!(
+                "{:40} {:8.4} {:8.4} | {:10.2}",
+                tr.name,
+                cx.to_degrees(),
+                cy.to_degrees(),
+                5.0 * 9.81 * cx.abs().max(cy.abs()).to_degrees()
+            ),
+            None => println!("{:40} no fit", tr.name),
+        }
+    }
+    print_set(
+        "BROAD whole trials, aligned, the mount's bending taken off the reference",
+        unbent,
+        modes,
+        per_unbent,
+        false,
+        false,
+    );
 }
 
 /// One set's modes, their metrics against the lag-aligned reference, and each recording's lag (samples).
 type Scored<'a> = (Vec<&'a str>, Vec<Vec<Metrics>>, Vec<f64>);
 
 /// A second scoring of the same estimates, not the published one above: each recording's reference resampled at
-/// its own IMU-to-reference lag (lag.rs, measured from the raw gyro and reference, no estimator), the same shift
-/// for every method.
+/// its own IMU-to-reference lag plus half a sample (lag.rs, measured from the raw gyro and reference, no estimator),
+/// the same shift for every method.
 fn aligned_section(
     trials: &[Trial],
     lags: &[Option<(f64, f64, f64)>],
@@ -542,7 +631,14 @@ fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)
 /// Means per mode on one derived set, then, per trial, where 6d offline is worse than 6d online. Returns the same
 /// estimates scored against each recording's lag-aligned reference, and those lags (samples), for
 /// [`aligned_section`].
-fn derived_table<'a>(title: &str, set: &[Trial], base: &Params, vqf: &str, has_vqf: bool) -> Scored<'a> {
+/// Also returns the recordings with their aligned reference unbent (gyrofit.rs) and the metrics against them.
+fn derived_table<'a>(
+    title: &str,
+    set: &[Trial],
+    base: &Params,
+    vqf: &str,
+    has_vqf: bool,
+) -> (Scored<'a>, (Vec<Trial>, Vec<Vec<Metrics>>)) {
     let mut modes = vec!["gyro-exact-auto", "6d", "6d-offline"];
     if has_vqf {
         modes.extend(["vqf-online", "vqf-offline"]);
@@ -550,21 +646,32 @@ fn derived_table<'a>(title: &str, set: &[Trial], base: &Params, vqf: &str, has_v
     let lags: Vec<Option<f64>> = set.iter().map(|t| lag::measure(t).map(|l| l.0)).collect();
     let aligned: Vec<Trial> =
         set.iter().zip(&lags).map(|(t, l)| lag::aligned(t, l.map_or(0.0, lag::scoring_shift))).collect();
+    let unbent: Vec<Trial> = set
+        .iter()
+        .zip(&lags)
+        .zip(&aligned)
+        .map(|((t, l), a)| {
+            let bend = gyrofit::measure_compliance(&lag::aligned(t, l.unwrap_or(0.0)));
+            gyrofit::unbent(a, bend.unwrap_or((0.0, 0.0)))
+        })
+        .collect();
     let lags: Vec<f64> = lags.iter().map(|l| l.unwrap_or(0.0)).collect();
     let mut per: Vec<Vec<Metrics>> = Vec::new();
-    let mut per_aligned: Vec<Vec<Metrics>> = Vec::new();
+    let (mut per_aligned, mut per_unbent): (Vec<Vec<Metrics>>, Vec<Vec<Metrics>>) = (Vec::new(), Vec::new());
     for m in &modes {
-        let (mut ms, mut al) = (Vec::new(), Vec::new());
-        for (t, a) in set.iter().zip(&aligned) {
+        let (mut ms, mut al, mut ub) = (Vec::new(), Vec::new(), Vec::new());
+        for ((t, a), u) in set.iter().zip(&aligned).zip(&unbent) {
             let q = run_mode(m, t, base, vqf);
             ms.push(metrics(t, &q));
             al.push(metrics(a, &q));
+            ub.push(metrics(u, &q));
         }
         per.push(ms);
         per_aligned.push(al);
+        per_unbent.push(ub);
     }
     print_set(title, set, &modes, &per, true, has_vqf);
-    (modes, per_aligned, lags)
+    ((modes, per_aligned, lags), (unbent, per_unbent))
 }
 
 /// The table of means per mode on one set, then, per trial, where 6d offline is worse than 6d online; with
