@@ -3,7 +3,7 @@
 // stream, read through the test hook (window.__pitatto.registeredE123).
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
-import { openPage, pixelStats, readHook, watchErrors } from './helpers.ts';
+import { framesPass, openPage, pixelStats, readHook, watchErrors } from './helpers.ts';
 import { SHOTS_DIR, maxAbsDiff, walkSamplesE123 } from './recordings.ts';
 
 const IDENTITY = [1, 0, 0, 0, 1, 0, 0, 0, 1];
@@ -18,10 +18,13 @@ async function startDemo(page: Page): Promise<void> {
   await expect(page.locator('#connection')).toHaveText('Demo device running');
 }
 
-/** Waits until `n` samples have been shown and returns the raw E123 then. */
-async function attitudeAfter(page: Page, n: number): Promise<number[]> {
-  const h = await page.waitForFunction((k) => window.__pitatto!.samples() >= k && window.__pitatto!.lastE123(), n, { timeout: 20_000 });
-  return (await h.jsonValue()) as number[];
+/** Waits until `n` samples have been shown; returns the raw E123 then and the count it belongs to (read in one task). */
+async function attitudeAfter(page: Page, n: number): Promise<{ n: number; e123: number[] }> {
+  const h = await page.waitForFunction((k) => {
+    const at = window.__pitatto!.samples(), e123 = window.__pitatto!.lastE123();
+    return at >= k && e123 ? { n: at, e123 } : null;
+  }, n, { timeout: 20_000 });
+  return (await h.jsonValue()) as { n: number; e123: number[] };
 }
 
 /** ref^T e, column-major (the test's own arithmetic, not the page's). */
@@ -42,14 +45,17 @@ test('demo device: the arrows move at 100 Hz, and its bytes are the virtual sens
   await startDemo(page);
   await expect(page.locator('#disconnect')).toHaveText('Stop demo');
 
-  // the virtual sensor stands 3 s, then walks: two moments of the walk
+  // the virtual sensor stands 3 s, then walks: two moments of the walk half a stride apart (a
+  // whole stride would bring the shank back where it was), each the virtual sensor's own sample
+  const sim = walkSamplesE123();
   const early = await attitudeAfter(page, 400);
   const shotA = await canvas.screenshot({ path: join(SHOTS_DIR, 'demo-1.png') });
-  const later = await attitudeAfter(page, 520);
+  const later = await attitudeAfter(page, early.n + 50);
   const shotB = await canvas.screenshot({ path: join(SHOTS_DIR, 'demo-2.png') });
+  for (const at of [early, later]) expect(maxAbsDiff(at.e123, sim[at.n - 1]), `sample ${at.n} is pitatto-sim's`).toBeLessThanOrEqual(1e-6);
   const px = await pixelStats(page, shotB, shotA);
   expect(px.changed!, 'share of the view that changed between two moments of the walk').toBeGreaterThan(0.003);
-  expect(maxAbsDiff(later, early), 'the attitude itself changed').toBeGreaterThan(0.05);
+  expect(maxAbsDiff(later.e123, early.e123), 'the attitude itself changed').toBeGreaterThan(0.05);
 
   // real time: about 100 samples per wall second, not as fast as possible
   const shown = (await readHook(page)).samples;
@@ -66,10 +72,9 @@ test('demo device: the arrows move at 100 Hz, and its bytes are the virtual sens
   expect(end.stats.lost).toBe(0);
   expect(end.stats.crcErrors).toBe(0);
   expect(end.stats.resyncs).toBe(0);
-  const sim = walkSamplesE123();
   expect(end.samples).toBeLessThanOrEqual(sim.length);
   expect(maxAbsDiff(end.lastE123!, sim[end.samples - 1]), 'the same C code: the same attitude, sample for sample').toBeLessThanOrEqual(1e-6);
-  await page.waitForTimeout(300);
+  await framesPass(page, 20);
   expect((await readHook(page)).samples, 'nothing arrives after Stop').toBe(end.samples);
   // and it starts again without a reload
   await startDemo(page);

@@ -26,6 +26,26 @@ export async function openPage(page: Page): Promise<void> {
   await page.waitForFunction(() => window.__pitatto?.ready === true, null, { timeout: 20_000 });
 }
 
+/**
+ * Resolves once the page has run `n` more animation frames. A check that nothing more happens (after
+ * Stop, while paused) gives the page that many chances to show it, counted in its own frames rather
+ * than in wall time, so a loaded machine stretches the window instead of shortening it; 2 frames
+ * also see a redraw asked for before the call on screen.
+ */
+export async function framesPass(page: Page, n: number): Promise<void> {
+  await page.evaluate(
+    (k) => new Promise<void>((resolve) => {
+      let left = k;
+      const tick = (): void => {
+        if (--left <= 0) resolve();
+        else requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    }),
+    n,
+  );
+}
+
 export async function readHook(page: Page): Promise<HookReading> {
   return page.evaluate(() => {
     const h = window.__pitatto!;

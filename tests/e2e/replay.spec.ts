@@ -2,7 +2,7 @@
 // cost the last good attitude. The oracle is the CLI's decode of the same file (global-setup.ts).
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { connectionState, openPage, openRecording, pixelStats, readHook, waitForReplayEnd, watchErrors } from './helpers.ts';
+import { connectionState, framesPass, openPage, openRecording, pixelStats, readHook, waitForReplayEnd, watchErrors } from './helpers.ts';
 import { SHOTS_DIR, maxAbsDiff, recording } from './recordings.ts';
 
 /** Tolerance on E123 against the CLI: both print the decoder's f64 values, so they agree far below it. */
@@ -84,7 +84,7 @@ test('stopping a replay halts it where it is and frees the controls', async ({ p
   await page.locator('#disconnect').click();
   await expect(page.locator('#connection')).toHaveAttribute('data-state', 'idle');
   const stopped = await readHook(page);
-  await page.waitForTimeout(500);
+  await framesPass(page, 30);
   const after = await readHook(page);
   expect(after.samples, 'no sample is shown after stopping').toBe(stopped.samples);
   expect(after.samples).toBeLessThan(rec.expected.totals.samples);

@@ -10,7 +10,7 @@ import { join } from 'node:path';
 import { createInterface } from 'node:readline';
 import { expect, test, type Browser, type Page } from '@playwright/test';
 import { encodeShareFragment } from '../../web/src/gyro/session/share-link.ts';
-import { watchErrors } from './helpers.ts';
+import { framesPass, watchErrors } from './helpers.ts';
 import { REPO_ROOT, SHOTS_DIR } from './recordings.ts';
 
 /** The build Playwright's web server made (playwright.config.ts). */
@@ -150,7 +150,7 @@ test('a teacher publishes the demo; two viewers watch it move, each from its own
       return [await attempt(new Uint8Array([0x02, 0x01, 0x00])), await attempt(JSON.stringify({ type: 'view', preset: 'front' }))];
     }, code);
     expect(refused).toEqual(['not-allowed 1008', 'not-allowed 1005']);
-    await a.waitForTimeout(300);
+    await framesPass(a, 20);
     const statsA = await a.evaluate(() => window.__pitatto!.stats());
     expect(statsA.crcErrors + statsA.rejects.cobs).toBe(0);
     // the refused 'front' changed nobody's camera: still top

@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { installFakeSerial, type FakeSerialConfig, type FakeSerialState } from './fakeSerial.ts';
-import { openPage, pixelStats, readHook, watchErrors } from './helpers.ts';
+import { framesPass, openPage, pixelStats, readHook, watchErrors } from './helpers.ts';
 import { SHOTS_DIR, maxAbsDiff, recording } from './recordings.ts';
 
 /** Reads of at most 64 bytes: they cut frames anywhere. The pace follows the baud rate. */
@@ -101,7 +101,7 @@ test('Disconnect stops reading and closes the port', async ({ page }) => {
   const port = await portState(page);
   expect(port.calls).toEqual(['requestPort', 'open 115200', 'close']);
   const shown = (await readHook(page)).samples;
-  await page.waitForTimeout(300);
+  await framesPass(page, 20);
   expect((await readHook(page)).samples, 'nothing is decoded after Disconnect').toBe(shown);
   expect(shown).toBeLessThan(walk.expected.totals.samples);
   await expect(page.locator('#connect')).toBeEnabled();

@@ -12,7 +12,7 @@ import { decodeShareFragment, encodeShareFragment, SHARE_FRAGMENT_PREFIX } from 
 import { sessionToJson } from '../../web/src/gyro/session/json-file.ts';
 import type { Session } from '../../web/src/gyro/session/schema.ts';
 import { loadCoreSync, reconstruct, RECORD_STRIDE } from '../../web/src/gyro/index.ts';
-import { watchErrors } from './helpers.ts';
+import { framesPass, watchErrors } from './helpers.ts';
 import { DATA_DIR, REPO_ROOT, SHOTS_DIR } from './recordings.ts';
 
 const SIM = join(REPO_ROOT, 'firmware', 'build', 'pitatto-sim');
@@ -173,7 +173,7 @@ test('a share link opened in a fresh context replays the original frames', async
   for (let k = 0; k < 5; k++) {
     const f = await frame(page);
     expect(angleDeg(f.e123, e123OfQuat(clip.quat[f.index])), `playing, frame ${f.index}`).toBeLessThanOrEqual(ANGLE_TOL_DEG);
-    await page.waitForTimeout(150);
+    await framesPass(page, 9);
   }
   await page.locator('#replay-play').click(); // pause
   await expect.poll(async () => (await frame(page)).playing).toBe(false);
@@ -263,7 +263,7 @@ test('replay controls: pause, step one frame, scrub, speed and loop', async ({ b
   await page.locator('#replay-play').click();
   await expect.poll(async () => (await frame(page)).playing).toBe(false);
   const paused = await frame(page);
-  await page.waitForTimeout(400);
+  await framesPass(page, 24);
   expect((await frame(page)).index, 'paused: the frame stays').toBe(paused.index);
 
   // step: exactly one frame, and the view shows that frame

@@ -3,7 +3,7 @@
 // picture, and are kept for the next visit.
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
-import { openPage, pixelStats, watchErrors } from './helpers.ts';
+import { framesPass, openPage, pixelStats, watchErrors } from './helpers.ts';
 import { SHOTS_DIR } from './recordings.ts';
 
 /** World directions from the target to the camera (testHook.ts: +Y = x₀ up, +Z = y₀ forward, +X = z₀). */
@@ -82,7 +82,7 @@ test('leg sizes change the drawn boxes and the picture, and are kept', async ({ 
       // along e1 the shank box is its length; along e2 the foot box is its length
       expect(leg!.shank_m[0]).toBeCloseTo(c.shank_m, 6);
       expect(leg!.foot_m[1]).toBeCloseTo(c.foot_m, 6);
-      await page.waitForTimeout(150);
+      await framesPass(page, 2); // the redraw the change asked for, on screen
       const next = await canvas.screenshot({ path: join(SHOTS_DIR, `leg-${c.shank_cm}.png`) });
       const px = await pixelStats(page, next, shot);
       if (c.shank_cm === '900') expect(px.changed, 'an ignored size draws nothing new').toBe(0);
