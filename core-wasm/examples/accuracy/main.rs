@@ -7,7 +7,8 @@
 //! long walks with `--sim PATH`), with a per-trial count of where offline is worse than online.
 //! `--write-derived DIR` writes those recordings as CSV (for the VQF baseline) and exits.
 //! Last comes a second scoring of the same estimates, after the published one and apart from it: each recording's
-//! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone (lag.rs).
+//! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone (lag.rs). Then
+//! the calibration of the reported inclination uncertainty (uncertainty.rs); `--uncertainty-only` prints just that.
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
@@ -29,6 +30,7 @@ use std::io::Read;
 
 mod derive;
 mod lag;
+mod uncertainty;
 
 pub struct Trial {
     pub name: String,
@@ -253,7 +255,7 @@ fn run_mode(mode: &str, tr: &Trial, base: &Params, vqf: &str) -> Vec<Quat> {
 
 fn usage_exit(message: &str) -> ! {
     eprintln!("accuracy: {message}");
-    eprintln!("usage: accuracy DIR [--vqf DIR] [--sim PATH] [--modes a,b,..] [--write-derived OUT]   (DIR: the BROAD trials, .csv or .csv.gz)");
+    eprintln!("usage: accuracy DIR [--vqf DIR] [--sim PATH] [--modes a,b,..] [--write-derived OUT] [--uncertainty-only]   (DIR: the BROAD trials, .csv or .csv.gz)");
     std::process::exit(2);
 }
 
@@ -263,6 +265,7 @@ fn main() {
     let mut vqf: Option<String> = None;
     let mut sim: Option<String> = None;
     let mut write_derived: Option<String> = None;
+    let mut uncertainty_only = false;
     let mut modes: Vec<String> = [
         "plain",
         "gyro-exact-none",
@@ -286,6 +289,7 @@ fn main() {
             "--write-derived" => {
                 write_derived = Some(args.next().unwrap_or_else(|| usage_exit("--write-derived needs a folder")))
             }
+            "--uncertainty-only" => uncertainty_only = true,
             "--modes" => {
                 modes = args
                     .next()
@@ -335,6 +339,16 @@ fn main() {
             "[accuracy] wrote {} derived recordings to {out}",
             derived.iter().map(|(_, s)| s.len()).sum::<usize>()
         );
+        return;
+    }
+    let uncertainty = || {
+        let short = ["cuts", "rests removed", "walks"];
+        let mut sets: Vec<(&str, &[Trial])> = vec![("BROAD", &trials)];
+        sets.extend(derived.iter().zip(short).map(|((_, set), name)| (name, &set[..])));
+        uncertainty::section(&sets, &base);
+    };
+    if uncertainty_only {
+        uncertainty();
         return;
     }
     println!("BROAD (Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0): {} trials from {data}", trials.len());
@@ -443,6 +457,7 @@ fn main() {
         derived_aligned.push(derived_table(title, set, &base, &vqf, has_vqf));
     }
     aligned_section(&trials, &lags, &modes, &per_aligned, &derived, &derived_aligned);
+    uncertainty();
 }
 
 /// One set's modes, their metrics against the lag-aligned reference, and each recording's lag (samples).

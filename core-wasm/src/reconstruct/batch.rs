@@ -1,6 +1,7 @@
 //! Batch reconstruction: a thin loop over the streaming step; the offline bias modes add their passes here.
 
 use super::smooth::{smooth, Forward, Uncertainty};
+use super::uncertainty::Tracker;
 use super::{BiasMode, Mode, Params, ReconError, Reconstructor, Sample, FLAG_GAP, FLAG_REST};
 use crate::attitude::E123;
 use crate::rest::BiasTrack;
@@ -159,6 +160,7 @@ fn run(
         r = r.with_bias_track(track);
     }
     let mut fwd_unc = Vec::new();
+    let mut tracker = Tracker::default();
     let keep_unc = unc.is_some();
     let mut fwd = if smoothing { Forward::with_capacity(samples.len()) } else { Forward::default() };
     if keep_unc {
@@ -183,7 +185,7 @@ fn run(
         flags.push(f);
         out.push(r.state.attitude);
         if keep_unc {
-            fwd_unc.push(r.state.uncertainty());
+            fwd_unc.push(tracker.step(params, &r.state, s, f));
         }
         if smoothing {
             fwd.push(&r.state, s, f);

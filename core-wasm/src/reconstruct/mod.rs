@@ -23,15 +23,17 @@
 //!
 //! Files: this one holds the types and the streaming step; `sixd.rs` the 6d filter's per-sample step, `kalman.rs`
 //! its covariance propagation and update, `batch.rs` the batch calls, `smooth.rs` the 6d
-//! offline smoother and the attitude's uncertainty.
+//! offline smoother (and the offline uncertainty), `uncertainty.rs` the calibrated uncertainty of the public attitude.
 
 mod batch;
 mod kalman;
 mod sixd;
 mod smooth;
+mod uncertainty;
 
 pub use batch::{reconstruct, reconstruct_flagged, reconstruct_uncertain, BatchReport, Finding, SHORT_S};
 pub use smooth::Uncertainty;
+pub use uncertainty::{Tracker as UncertaintyTracker, CLIP_MIN_RAD_S, CLIP_RUN, DYN_ACC_CORR_S, FLOOR_RAD, LEVEL_PRIOR_RAD};
 
 use crate::attitude::{Rodrigues, Vec3, E123, STANDARD_GRAVITY_M_S2};
 use crate::rest::{BiasTrack, RestDetector, RestEvent, RestParams};

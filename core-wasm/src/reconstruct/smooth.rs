@@ -29,6 +29,7 @@
 //! frequency makes the error against the optical reference larger. The bench prints each trial that loses.
 
 use super::kalman::B;
+use super::uncertainty::FLOOR_RAD;
 use super::{Params, Sample, State, FLAG_GAP, FLAG_REST};
 use crate::attitude::{norm, tilt_to_vertical, Vec3, E123};
 
@@ -41,10 +42,18 @@ pub struct Uncertainty {
     /// Error of the gyro bias about the vertical, rad/s: how fast heading may drift from here (heading itself is
     /// relative and never corrected). Large when the sensor has not yet turned enough, or rested, to learn it.
     pub heading_rate_rad_s: f64,
+    /// the inclination's parts the offline smoother combines (uncertainty.rs): the std of the gyro frame's error
+    /// from levelling and clipping (rad; the bias drift's part is left out, offline follows it), and the variance of
+    /// the dynamic acceleration's leak (rad^2)
+    pub(super) start_rad: f64,
+    pub(super) leak_rad2: f64,
 }
 
 impl State {
-    /// 6d: the uncertainty of the current attitude (the filter's own error covariance). Zero in gyro mode.
+    /// 6d: the filter's own error covariance of its internal attitude, as stds. Zero in gyro mode. Its inclination
+    /// uses the filter's tuning noises, so it is conservative (about 3x on BROAD) and nearly constant; the public
+    /// attitude's calibrated figure is [`UncertaintyTracker`](super::UncertaintyTracker)'s, which
+    /// [`reconstruct_uncertain`](super::reconstruct_uncertain) gives.
     pub fn uncertainty(&self) -> Uncertainty {
         let six = &self.six;
         if !six.levelled {
@@ -60,6 +69,7 @@ impl State {
         Uncertainty {
             inclination_rad: (0.5 * (six.p[0][0] + six.p[1][1])).max(0.0).sqrt(),
             heading_rate_rad_s: hv.max(0.0).sqrt(),
+            ..Uncertainty::default()
         }
     }
 }
@@ -201,14 +211,15 @@ pub(super) fn smooth(
     let (mut m1, mut m2) = (0.0, 0.0);
     // the whole rest's mean accelerometer, sensor frame
     let mut rest_mean = [0.0; 3];
-    // the same recursion on the forward inclination variance: the variance of the backward average
-    let (mut v1, mut v2) = (0.0, 0.0);
+    // the uncertainty's parts through the same stages: the start error's std (correlated: averaged as a std) and
+    // the leak's variance
+    let (mut s1, mut s2, mut l1, mut l2) = (0.0, 0.0, 0.0, 0.0);
     for k in (0..n).rev() {
         while turns[cur].0 > k {
             cur -= 1;
         }
         let turn = &turns[cur].1;
-        let vf = unc.as_deref().map_or(0.0, |u| u[k].inclination_rad.powi(2));
+        let (sf, lf) = unc.as_deref().map_or((0.0, 0.0), |u| (u[k].start_rad, u[k].leak_rad2));
         let end = k == n - 1 || gap(k + 1);
         if still[k] {
             let g = gyro_alone(turn, &out[k]);
@@ -218,13 +229,14 @@ pub(super) fn smooth(
             b1 = g.rotate(rest_mean);
             b2 = b1;
             (m1, m2) = (0.0, 0.0);
-            (v1, v2) = (vf, vf);
+            // the whole rest's mean: no start error, the rest's own (small) dynamic acceleration
+            (s1, s2, l1, l2) = (0.0, 0.0, lf, lf);
         } else if end {
             // the online vertical, in the gyro-alone frame: the last sample stays the online one
             start = turn.rotate_inv([0.0, 0.0, norm(f[k])]);
             (b1, b2) = (start, start);
             (m1, m2) = (1.0, 1.0);
-            (v1, v2) = (vf, vf);
+            (s1, s2, l1, l2) = (sf, sf, lf, lf);
             continue;
         } else {
             let g = gain.at(samples[k + 1].time_s - samples[k].time_s);
@@ -234,20 +246,21 @@ pub(super) fn smooth(
             }
             m1 -= g * m1;
             m2 += g * (m1 - m2);
-            v1 += g * (vf - v1);
-            v2 += g * (v1 - v2);
+            s1 += g * (sf - s1);
+            s2 += g * (s1 - s2);
+            l1 += g * (lf - l1);
+            l2 += g * (l1 - l2);
         }
         // the start value's share is filled with the online estimate at this instant
         let d = sub(f[k], start);
         let z = [b2[0] + m2 * d[0], b2[1] + m2 * d[1], b2[2] + m2 * d[2]];
         level_along(&mut out[k], turn.rotate(z));
         if let Some(u) = unc.as_deref_mut() {
-            // the online variance combined with the backward average's, counted for the share of its memory that
-            // lies inside the recording, as if the two were independent (an approximation: they share samples)
-            let own = 1.0 - m2;
-            if vf > 0.0 && v2 > 0.0 {
-                u[k].inclination_rad = (vf * v2 / (v2 + own * vf)).sqrt();
-            }
+            // forward-backward: the leak passes |H|^2, 5/8 of H's variance; the start value's share m2 is the online
+            // estimate's (errors taken as fully correlated: stds add)
+            let off = (s2 * s2 + 0.625 * l2 + FLOOR_RAD * FLOOR_RAD).sqrt();
+            let on = u[k].inclination_rad;
+            u[k].inclination_rad = (1.0 - m2) * off + m2 * on;
         }
     }
 }
