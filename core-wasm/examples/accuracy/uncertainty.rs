@@ -43,7 +43,8 @@ impl Pool {
             let up = [0.0, 0.0, 1.0];
             let u_ref = r.conj().rotate(up);
             let u_est = att[k].rotate_inv(up);
-            let c = cross(u_ref, u_est); // error rotation, sensor frame, perpendicular to u_ref
+            // the error rotation, sensor frame, perpendicular to u_ref
+            let c = cross(u_ref, u_est);
             // a horizontal basis: the sensor axis least aligned with the vertical, projected
             let ax: Vec3 = if u_ref[0].abs() < 0.7 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
             let a = cross(u_ref, ax);
