@@ -43,8 +43,7 @@ pub struct Uncertainty {
     /// relative and never corrected). Large when the sensor has not yet turned enough, or rested, to learn it.
     pub heading_rate_rad_s: f64,
     /// the inclination's parts the offline smoother combines (uncertainty.rs): the std of the gyro frame's error
-    /// from levelling and clipping (rad; the bias drift's part is left out, offline follows it), and the variance of
-    /// the dynamic acceleration's leak (rad^2)
+    /// from levelling, clipping and the bias (rad), and the variance of the dynamic acceleration's leak (rad^2)
     pub(super) start_rad: f64,
     pub(super) leak_rad2: f64,
 }
@@ -229,8 +228,8 @@ pub(super) fn smooth(
             b1 = g.rotate(rest_mean);
             b2 = b1;
             (m1, m2) = (0.0, 0.0);
-            // the whole rest's mean: no start error, the rest's own (small) dynamic acceleration
-            (s1, s2, l1, l2) = (0.0, 0.0, lf, lf);
+            // the whole rest's mean accelerometer: no dynamic acceleration, no error of the gyro's frame
+            (s1, s2, l1, l2) = (0.0, 0.0, 0.0, 0.0);
         } else if end {
             // the online vertical, in the gyro-alone frame: the last sample stays the online one
             start = turn.rotate_inv([0.0, 0.0, norm(f[k])]);

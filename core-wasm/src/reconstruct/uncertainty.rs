@@ -21,7 +21,9 @@
 //!   as fully correlated, so their stds add).
 //! - a floor for what no pass estimates: the accelerometer's residual offset and misalignment, [`FLOOR_RAD`].
 //!
-//! Offline (smooth.rs) the leak passes |H|^2 instead of H: 5/8 of the online variance; the lag is gone.
+//! Offline (smooth.rs) the leak passes |H|^2 instead of H: 5/8 of the online variance. The gyro frame's error is
+//! averaged by the backward stages as it is: the forward-backward pass follows a steady drift without lag, but not
+//! one that changes as the bias is learned (without rests it left errors 3x this figure's when it was dropped).
 
 use super::kalman::B;
 use super::smooth::Uncertainty;
@@ -67,7 +69,7 @@ pub struct Tracker {
     /// the gyro frame's error from clipping as H's two stages still hold it, rad (std)
     frame1: f64,
     frame2: f64,
-    /// the same from the bias error (offline follows this one: no lag)
+    /// the same from the bias error
     drift1: f64,
     drift2: f64,
     last_time_s: f64,
@@ -170,10 +172,9 @@ impl Tracker {
         self.last_block_s = st.six.block_s;
         let leak_rad2 = DYN_ACC_CORR_S / (2.0 * p.out_tau_s) * 0.5 * self.acc2 / (g * g);
         let level_rad = if self.held_rad > 0.0 { self.held_rad } else { (self.level_sum / self.level_n).sqrt() };
-        let start_rad = self.level2 * level_rad + self.frame2;
-        let online_rad = start_rad + self.drift2;
+        let start_rad = self.level2 * level_rad + self.frame2 + self.drift2;
         Uncertainty {
-            inclination_rad: (online_rad * online_rad + leak_rad2 + FLOOR_RAD * FLOOR_RAD).sqrt(),
+            inclination_rad: (start_rad * start_rad + leak_rad2 + FLOOR_RAD * FLOOR_RAD).sqrt(),
             heading_rate_rad_s: own.heading_rate_rad_s,
             start_rad,
             leak_rad2,
