@@ -59,6 +59,7 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
     // (the same, started in motion): no rest before the motion
     let no_rest = simulate(40.0, &|t| Some(wave(t)), 0.02, NO_CLIP).0;
     // the sway five times larger: five times the dynamic acceleration
+    let vigorous_no_rest = simulate(40.0, &|t| Some(wave(t)), 0.1, NO_CLIP).0;
     let vigorous = simulate(40.0, &rest_then_wave(3.0), 0.1, NO_CLIP).0;
     // a 2 s gap at 20 s (samples 2000..2200 lost)
     let mut gap = calm.clone();
@@ -72,6 +73,7 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
     let (off, _) = sigma_deg(&calm, BiasMode::Offline);
     let on_no_rest = sigma_deg(&no_rest, BiasMode::Auto).0;
     let on_vig = sigma_deg(&vigorous, BiasMode::Auto).0;
+    let on_vig_no_rest = sigma_deg(&vigorous_no_rest, BiasMode::Auto).0;
     let off_vig = sigma_deg(&vigorous, BiasMode::Offline).0;
     let on_gap = sigma_deg(&gap, BiasMode::Auto).0;
     let off_gap = sigma_deg(&gap, BiasMode::Offline).0;
@@ -80,7 +82,7 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
     let off_rest = sigma_deg(&rest_mid, BiasMode::Offline).0;
     let n = calm.len();
     // (larger, smaller, factor, why): `larger` must exceed `smaller` by that factor
-    let rows: [(f64, f64, f64, &str); 11] = [
+    let rows: [(f64, f64, f64, &str); 13] = [
         (
             on_no_rest[200],
             on[500],
@@ -107,6 +109,13 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
         (on[0], on[299], 1.5, "levelled from one sample: 3 s at rest have averaged its error away"),
         (on_rest[1990], on_rest[2900], 1.5, "online: after 9 s at rest the motion has left the low-pass"),
         (off_rest[1000], off_rest[2500], 1.5, "offline at rest: the whole rest's mean accelerometer"),
+        (off_rest[1000], off_rest[2050], 1.5, "so from the rest's first samples on, whatever came before"),
+        (
+            on_vig_no_rest[100],
+            on_no_rest[100],
+            1.5,
+            "levelled from a sample of five times the dynamic acceleration: 1 s later that still shows",
+        ),
     ];
     for (larger, smaller, factor, why) in rows {
         assert!(larger > factor * smaller, "{why}: {larger:.3} deg vs {smaller:.3} deg");
@@ -114,6 +123,8 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
     // (value, equal to, why)
     assert_eq!(off[n - 1], on[n - 1], "offline's last sample is the online one, and so is its figure");
     assert_eq!(off_gap[1999], on_gap[1999], "so is the last sample before a gap");
+    let (a, b) = (off_vig[n - 2], on_vig[n - 2]);
+    assert!((a - b).abs() <= 0.05 * b, "one sample before the end offline has next to nothing of its own: {a} vs {b}");
 }
 
 #[test]
@@ -132,7 +143,9 @@ fn sigma_covers_the_actual_error_on_simulated_recordings() {
         (simulate(40.0, &rest_then_wave(3.0), 0.02, 1.5), 0..4000, "a clipped gyro"),
         // only up to 5 s after the gap: later the filter's gain estimate, pushed by the first update after the
         // gap, makes errors of 1-3 deg that this model does not know of (a filter defect, see the report)
-        (gap, 0..2500, "a 2 s gap, up to 5 s after it"),
+        (gap.clone(), 0..2500, "a 2 s gap, up to 5 s after it"),
+        (gap, 2000..2004, "the samples after a gap, before the first update: the attitude held across it"),
+        (simulate(40.0, &|t| Some(wave(t)), 0.1, NO_CLIP), 0..300, "levelled from one sample of vigorous motion"),
     ] {
         for bias in [BiasMode::Auto, BiasMode::Offline] {
             let (sig, att) = sigma_deg(&s, bias);
