@@ -7,6 +7,7 @@ import init, {
   CoreError,
   analyseGait as coreAnalyseGait,
   reconstruct as coreReconstruct,
+  reconstructUncertainty as coreReconstructUncertainty,
   registerSeries as coreRegisterSeries,
   relativeAttitude as coreRelativeAttitude,
   StreamDecoder,
@@ -14,6 +15,7 @@ import init, {
   type InitOutput,
 } from './wasm/pitatto_core.js';
 
+export { coreReconstructUncertainty };
 export { StreamDecoder, StreamReconstructor, coreReconstruct, coreRegisterSeries, coreRelativeAttitude, coreAnalyseGait, coreContract };
 export { DECODER, STAT_SLOTS, RECON, type StatSlot } from './wasm/contract.ts';
 

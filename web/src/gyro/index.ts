@@ -9,6 +9,8 @@ export {
   RECORD_STRIDE, RECORD_QUAT, RECORD_FLAGS, reconFlags, RECONSTRUCT_MODES, BIAS_MODES, RODRIGUES_VARIANTS,
 } from './reconstruct.ts';
 export type { ReconstructMode, BiasMode, ReconstructOptions } from './reconstruct.ts';
+export { reconstructUncertainty, uncertainStretches, UNCERTAINTY_STRIDE } from './uncertainty.ts';
+export type { UncertainStretch } from './uncertainty.ts';
 export { AttitudeStream, STREAM_SAMPLE_STRIDE } from './attitude-stream.ts';
 export type { AttitudeStreamOptions } from './attitude-stream.ts';
 export { rodriguesStep, orthonormalise, integrateGyro, GAP_MAX_S, ORTH_EVERY } from './rodrigues.ts';

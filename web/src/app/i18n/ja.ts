@@ -411,6 +411,16 @@ export const ja: Record<MessageId, string> = {
   impUnitAccel: '加速度計の単位',
   impMapImport: '読み込む',
   impMapNeed: '時刻の列とジャイロの 3 列を選んでください。',
+  // 姿勢の不確かさ（ReplayUncertainty.ts）
+  replayUncertainHere: 'ここでは姿勢が不確かです：±{deg}°（傾きの 1σ）、{why}。',
+  replayUncertainCalm: 'ここでの姿勢は ±{deg}° 以内です（傾きの 1σ）。',
+  replayUncertainMarked: 'バーの下に示した {n} 区間では不確かです（±{limit}° 超）。',
+  replayUncertainNowhere: 'このセッションで ±{limit}° を超える所はありません。',
+  replayUncertainMark: '{a}–{b} s：姿勢が不確か、最大 ±{deg}°、{why}',
+  replayUncertainGap: 'データの欠落の後',
+  replayUncertainStart: '開始時に動いたまま水平合わせをしたため（記録は静止して始めてください）',
+  replayUncertainMotion: '速い動きか、静止のない長い動きのため',
+  replayUncertainFailed: '不確かさを推定できませんでした：{detail}',
 };
 
 /** Japanese texts of the links' connect errors, by link kind and error kind ({name}: the device). */

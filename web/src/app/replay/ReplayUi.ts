@@ -8,6 +8,7 @@ import { ReplayBar } from './ReplayBar.ts';
 import type { ReplayController, ReplaySnapshot } from './ReplayController.ts';
 import { openShareHash } from './shareHash.ts';
 import { SharePanel } from './SharePanel.ts';
+import { ReplayUncertainty } from './ReplayUncertainty.ts';
 
 /** What the replay feature needs from the page beyond the replay itself. */
 export interface ReplayPageHost {
@@ -22,6 +23,7 @@ export class ReplayUi {
   readonly controller: ReplayController;
   private readonly bar: ReplayBar;
   private readonly share: SharePanel;
+  private readonly uncertainty: ReplayUncertainty;
   private readonly page: ReplayPageHost;
   /** The session offered for saving, and whether it was saved. */
   private saved = new WeakSet<Session>();
@@ -38,9 +40,20 @@ export class ReplayUi {
       save: () => void this.save(),
       close: () => this.controller.close(),
     });
+    // where the attitude is uncertain: under the bar, following it
+    this.uncertainty = new ReplayUncertainty(root, this.controller);
+    const barChanged = this.controller.onChange;
+    this.controller.onChange = () => {
+      barChanged?.();
+      this.uncertainty.update();
+    };
     window.addEventListener('hashchange', this.onHashChange);
-    this.offLang = onLangChange(() => this.bar.update());
+    this.offLang = onLangChange(() => {
+      this.bar.update();
+      this.uncertainty.relabel();
+    });
     this.offerSave();
+    this.uncertainty.update();
   }
 
   /** Replays `session` in the main view from `at_s` (device time from its first sample); paused there unless `play`. */
@@ -62,6 +75,7 @@ export class ReplayUi {
   dispose(): void {
     window.removeEventListener('hashchange', this.onHashChange);
     this.offLang();
+    this.uncertainty.dispose();
     this.share.dispose();
   }
 
