@@ -46,8 +46,8 @@ export const enReplay = {
   shareCopyManual: 'The browser did not allow copying: the link is selected, press Ctrl+C (⌘C).',
   shareSaveFailed: 'Could not save to your library: {detail}',
   // where the attitude is uncertain (ReplayUncertainty.ts)
-  replayUncertainHere: 'Attitude uncertain here: ±{deg}° (1 σ tilt), {why}.',
-  replayUncertainCalm: 'Attitude within ±{deg}° here (1 σ tilt).',
+  replayUncertainHere: 'Reconstructed attitude uncertain here: ±{deg}° (1 σ tilt), {why}.',
+  replayUncertainCalm: 'Reconstructed attitude within ±{deg}° here (1 σ tilt).',
   replayUncertainMarked: 'Uncertain (over ±{limit}°) in {n} stretch(es) marked under the bar.',
   replayUncertainNowhere: 'Nowhere in this session is it over ±{limit}°.',
   replayUncertainMark: '{a}–{b} s: attitude uncertain, up to ±{deg}°, {why}',

@@ -412,8 +412,8 @@ export const ja: Record<MessageId, string> = {
   impMapImport: '読み込む',
   impMapNeed: '時刻の列とジャイロの 3 列を選んでください。',
   // 姿勢の不確かさ（ReplayUncertainty.ts）
-  replayUncertainHere: 'ここでは姿勢が不確かです：±{deg}°（傾きの 1σ）、{why}。',
-  replayUncertainCalm: 'ここでの姿勢は ±{deg}° 以内です（傾きの 1σ）。',
+  replayUncertainHere: '再構成した姿勢はここでは不確かです：±{deg}°（傾きの 1σ）、{why}。',
+  replayUncertainCalm: '再構成した姿勢はここでは ±{deg}° 以内です（傾きの 1σ）。',
   replayUncertainMarked: 'バーの下に示した {n} 区間では不確かです（±{limit}° 超）。',
   replayUncertainNowhere: 'このセッションで ±{limit}° を超える所はありません。',
   replayUncertainMark: '{a}–{b} s：姿勢が不確か、最大 ±{deg}°、{why}',
