@@ -641,9 +641,10 @@ fn samples_from(time_s: &[f64], gyro: &[f64], accel: &[f64], params: &Params) ->
 }
 
 /// The uncertainty of every sample's attitude for the same arguments as [`reconstruct`] (mode `6d`; bias `offline`
-/// gives the smoothed one): n × [`UNCERTAINTY_STRIDE`] values, inclination std in degrees and the std of the bias
-/// about the vertical in deg/s (how fast heading may drift). Errors as [`reconstruct`]'s, and mode `gyro`, which
-/// estimates no uncertainty.
+/// gives the smoothed one): n × [`UNCERTAINTY_STRIDE`] values, inclination std in degrees (1 sigma per horizontal
+/// axis, calibrated against BROAD's reference: README "Attitude uncertainty") and the std of the bias about the
+/// vertical in deg/s (how fast heading may drift). Errors as [`reconstruct`]'s, and mode `gyro`, which estimates
+/// no uncertainty.
 #[wasm_bindgen(js_name = reconstructUncertainty)]
 pub fn reconstruct_uncertainty(
     time_s: &[f64],

@@ -33,9 +33,7 @@ mod uncertainty;
 
 pub use batch::{reconstruct, reconstruct_flagged, reconstruct_uncertain, BatchReport, Finding, SHORT_S};
 pub use smooth::Uncertainty;
-pub use uncertainty::{
-    Tracker as UncertaintyTracker, CLIP_MIN_RAD_S, CLIP_RUN, DYN_ACC_CORR_S, FLOOR_RAD, LEVEL_PRIOR_RAD,
-};
+pub use uncertainty::Tracker as UncertaintyTracker;
 
 use crate::attitude::{Rodrigues, Vec3, E123, STANDARD_GRAVITY_M_S2};
 use crate::rest::{BiasTrack, RestDetector, RestEvent, RestParams};
