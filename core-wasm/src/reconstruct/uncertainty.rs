@@ -10,15 +10,14 @@
 //!   H's squared impulse response is 1 / (4 out_tau_s)), over g^2. The local variance of the horizontal dynamic
 //!   acceleration (accelerometer in the reference frame minus gravity) is taken through H itself. `tau_c` is
 //!   [`DYN_ACC_CORR_S`], set on the accuracy bench's tune half.
-//! - an error of the gyro's own frame, which H then corrects with its step response: the attitude levelled from one
-//!   sample (at the start, or after a gap: until the first update after a gap the attitude is the one held across
-//!   it, off by the unknown turn, taken as the rate before the gap times its length, at most 90 deg) is off by that
-//!   sample's unknown dynamic acceleration, whose spread is
-//!   taken from the dynamic acceleration of the [`LEVEL_WINDOW_S`] that follow (with the prior counted as one
-//!   sample); a clipped gyro sample loses the rate beyond full scale; the bias error (the filter's horizontal bias
-//!   std) turns it all the time. Such an error, once made, fades as H's
-//!   weight on its past, 1 at first, then (1 + t / tau) exp(-t / tau): two low-pass stages carry it (errors taken
-//!   as fully correlated, so their stds add).
+//! - an error of the gyro's own frame, which H then corrects with its step response. Levelling from one sample (at
+//!   the start, or at the first update after a gap) is off by that sample's unknown dynamic acceleration, whose
+//!   spread is taken from the dynamic acceleration of the [`LEVEL_WINDOW_S`] that follow (the prior counting as
+//!   one sample); until that update the attitude is the one held across the gap, off by the turn it missed (the
+//!   rate before the gap times its length, at most 90 deg). A clipped gyro sample loses the rate beyond full
+//!   scale; the bias error (the filter's horizontal bias std) turns the frame all the time. Such an error, once
+//!   made, fades as H's weight on its past, 1 at first, then (1 + t / tau) exp(-t / tau): two low-pass stages
+//!   carry it (errors taken as fully correlated, so their stds add).
 //! - a floor for what no pass estimates: the accelerometer's residual offset and misalignment, [`FLOOR_RAD`].
 //!
 //! Offline (smooth.rs) the leak passes |H|^2 instead of H: 5/8 of the online variance. The gyro frame's error is
