@@ -121,6 +121,8 @@ fn sigma_grows_where_the_attitude_is_uncertain_and_shrinks_at_rests() {
         assert!(larger > factor * smaller, "{why}: {larger:.3} deg vs {smaller:.3} deg");
     }
     // (value, equal to, why)
+    let most = on_clip.iter().chain(&on_gap).chain(&off_gap).fold(0.0f64, |a, &b| a.max(b));
+    assert!(most <= 90.0, "the figure stops at 90 deg (unknown): {most:.1} deg");
     assert_eq!(off[n - 1], on[n - 1], "offline's last sample is the online one, and so is its figure");
     assert_eq!(off_gap[1999], on_gap[1999], "so is the last sample before a gap");
     let (a, b) = (off_vig[n - 2], on_vig[n - 2]);

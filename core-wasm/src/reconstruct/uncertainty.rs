@@ -17,7 +17,7 @@
 //!   rate before the gap times its length, at most 90 deg). A clipped gyro sample loses the rate beyond full
 //!   scale; the bias error (the filter's horizontal bias std) turns the frame all the time. Such an error, once
 //!   made, fades as H's weight on its past, 1 at first, then (1 + t / tau) exp(-t / tau): two low-pass stages
-//!   carry it (errors taken as fully correlated, so their stds add).
+//!   carry it (errors taken as fully correlated, so their stds add). The figure stops at 90 deg: unknown.
 //! - a floor for what no pass estimates: the accelerometer's residual offset and misalignment, [`FLOOR_RAD`].
 //!
 //! Offline (smooth.rs) the leak passes |H|^2 instead of H: 5/8 of the online variance. The gyro frame's error is
@@ -171,9 +171,12 @@ impl Tracker {
         self.last_block_s = st.six.block_s;
         let leak_rad2 = DYN_ACC_CORR_S / (2.0 * p.out_tau_s) * 0.5 * self.acc2 / (g * g);
         let level_rad = if self.held_rad > 0.0 { self.held_rad } else { (self.level_sum / self.level_n).sqrt() };
-        let start_rad = self.level2 * level_rad + self.frame2 + self.drift2;
+        // past 90 deg the inclination is simply unknown
+        let start_rad = (self.level2 * level_rad + self.frame2 + self.drift2).min(core::f64::consts::FRAC_PI_2);
         Uncertainty {
-            inclination_rad: (start_rad * start_rad + leak_rad2 + FLOOR_RAD * FLOOR_RAD).sqrt(),
+            inclination_rad: (start_rad * start_rad + leak_rad2 + FLOOR_RAD * FLOOR_RAD)
+                .sqrt()
+                .min(core::f64::consts::FRAC_PI_2),
             heading_rate_rad_s: own.heading_rate_rad_s,
             start_rad,
             leak_rad2,
