@@ -10,7 +10,8 @@
 //! reference resampled at its IMU-to-reference lag, measured from the raw gyro and reference alone, plus the half
 //! sample by which every method's step centres a rate before its sample (lag.rs).
 //! After it, the gyro against each lag-aligned reference (gyrofit.rs): a 3x3 fit, the reference mount's bending under
-//! load, and a third scoring of the same estimates against the aligned reference with that bending taken off.
+//! load, and a third scoring of the same estimates against the aligned reference with that bending taken off. Then
+//! the calibration of the reported inclination uncertainty (uncertainty.rs); `--uncertainty-only` prints just that.
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
@@ -33,6 +34,7 @@ use std::io::Read;
 mod derive;
 mod gyrofit;
 mod lag;
+mod uncertainty;
 
 pub struct Trial {
     pub name: String,
@@ -257,7 +259,7 @@ fn run_mode(mode: &str, tr: &Trial, base: &Params, vqf: &str) -> Vec<Quat> {
 
 fn usage_exit(message: &str) -> ! {
     eprintln!("accuracy: {message}");
-    eprintln!("usage: accuracy DIR [--vqf DIR] [--sim PATH] [--modes a,b,..] [--write-derived OUT]   (DIR: the BROAD trials, .csv or .csv.gz)");
+    eprintln!("usage: accuracy DIR [--vqf DIR] [--sim PATH] [--modes a,b,..] [--write-derived OUT] [--uncertainty-only]   (DIR: the BROAD trials, .csv or .csv.gz)");
     std::process::exit(2);
 }
 
@@ -267,6 +269,7 @@ fn main() {
     let mut vqf: Option<String> = None;
     let mut sim: Option<String> = None;
     let mut write_derived: Option<String> = None;
+    let mut uncertainty_only = false;
     let mut modes: Vec<String> = [
         "plain",
         "gyro-exact-none",
@@ -290,6 +293,7 @@ fn main() {
             "--write-derived" => {
                 write_derived = Some(args.next().unwrap_or_else(|| usage_exit("--write-derived needs a folder")))
             }
+            "--uncertainty-only" => uncertainty_only = true,
             "--modes" => {
                 modes = args
                     .next()
@@ -339,6 +343,16 @@ fn main() {
             "[accuracy] wrote {} derived recordings to {out}",
             derived.iter().map(|(_, s)| s.len()).sum::<usize>()
         );
+        return;
+    }
+    let uncertainty = || {
+        let short = ["cuts", "rests removed", "walks"];
+        let mut sets: Vec<(&str, &[Trial])> = vec![("BROAD", &trials)];
+        sets.extend(derived.iter().zip(short).map(|((_, set), name)| (name, &set[..])));
+        uncertainty::section(&sets, &base);
+    };
+    if uncertainty_only {
+        uncertainty();
         return;
     }
     println!("BROAD (Laidig, Caruso, Cereatti, Seel, Data 2021, CC BY 4.0): {} trials from {data}", trials.len());
@@ -467,6 +481,7 @@ fn main() {
             print_set(&format!("{title}, aligned, the mount's bending taken off"), unbent, modes, per, false, false);
         }
     }
+    uncertainty();
 }
 
 /// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix, and the reference mount's bending
