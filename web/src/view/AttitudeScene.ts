@@ -1,9 +1,7 @@
 import {
   Color,
-  DirectionalLight,
   GridHelper,
   Group,
-  HemisphereLight,
   Matrix4,
   PerspectiveCamera,
   Quaternion,
@@ -123,10 +121,7 @@ export class AttitudeScene {
     container.appendChild(this.canvas);
 
     this.scene.background = new Color(BACKGROUND);
-    this.scene.add(new HemisphereLight(0xffffff, 0x9aa3ad, 2.0));
-    const sun = new DirectionalLight(0xffffff, 2.0);
-    sun.position.set(1.2, 2.4, 1.8);
-    this.scene.add(sun);
+    // the lights (a sky/ground hemisphere and a sun) are LitMaterial's, the one lit material here
 
     this.grid.position.y = -this.leg.soleBelowSensor_m();
     this.scene.add(this.grid);

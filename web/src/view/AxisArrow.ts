@@ -1,4 +1,5 @@
-import { ConeGeometry, CylinderGeometry, Group, Mesh, MeshStandardMaterial, Vector3, type ColorRepresentation, type Sprite } from 'three';
+import { ConeGeometry, CylinderGeometry, Group, Mesh, Vector3, type ColorRepresentation, type Sprite } from 'three';
+import { LitMaterial } from './LitMaterial.ts';
 
 const _up = new Vector3(0, 1, 0);
 
@@ -24,7 +25,7 @@ export class AxisArrow extends Group {
     const headLength_m = Math.min(0.06, s.length_m * 0.22);
     const shaftLength_m = s.length_m - headLength_m;
     const opacity = s.opacity ?? 1;
-    const material = new MeshStandardMaterial({ color: s.color, roughness: 0.45, metalness: 0.05, transparent: opacity < 1, opacity, depthWrite: opacity >= 1 });
+    const material = new LitMaterial({ color: s.color, roughness: 0.45, metalness: 0.05, opacity });
 
     // built along +Y, then the whole group is turned onto the direction
     const shaftGeometry = new CylinderGeometry(s.radius_m, s.radius_m, shaftLength_m, 16);

@@ -1,4 +1,5 @@
-import { BoxGeometry, BufferGeometry, Float32BufferAttribute, Group, LineBasicMaterial, LineSegments, Mesh, MeshStandardMaterial } from 'three';
+import { BoxGeometry, BufferGeometry, Float32BufferAttribute, Group, LineBasicMaterial, LineSegments, Mesh } from 'three';
+import { LitMaterial } from './LitMaterial.ts';
 
 /**
  * Leg dimensions in metres. The sensor sits on the front of the shin with its x axis (e1) pointing
@@ -60,9 +61,9 @@ function boxEdges(size_m: readonly number[]): BufferGeometry {
 export class LegModel extends Group {
   private readonly materials: { dispose(): void }[] = [];
   private readonly geometries: { dispose(): void }[] = [];
-  private readonly skin = new MeshStandardMaterial({ color: 0xd9c6b0, roughness: 0.85 });
-  private readonly shoe = new MeshStandardMaterial({ color: 0x5b6472, roughness: 0.7 });
-  private readonly caseMaterial = new MeshStandardMaterial({ color: 0x2b2f36, roughness: 0.35, metalness: 0.2 });
+  private readonly skin = new LitMaterial({ color: 0xd9c6b0, roughness: 0.85 });
+  private readonly shoe = new LitMaterial({ color: 0x5b6472, roughness: 0.7 });
+  private readonly caseMaterial = new LitMaterial({ color: 0x2b2f36, roughness: 0.35, metalness: 0.2 });
   private readonly edgeMaterial = new LineBasicMaterial({ color: 0x1f2329, transparent: true, opacity: 0.35 });
   private readonly size: LegSize = { shankLength_m: LEG.shankLength_m, footLength_m: LEG.footLength_m };
   /** The drawn shank and foot boxes, [e1 e2 e3] extents in metres, read back from their geometry. */
@@ -117,7 +118,7 @@ export class LegModel extends Group {
     this.addBox([...LEG.sensor_m], [0, 0, 0], this.caseMaterial);
   }
 
-  private addBox(size_m: readonly number[], centre_m: readonly number[], material: MeshStandardMaterial): Mesh<BoxGeometry> {
+  private addBox(size_m: readonly number[], centre_m: readonly number[], material: LitMaterial): Mesh<BoxGeometry> {
     const geometry = new BoxGeometry(size_m[0], size_m[1], size_m[2]);
     const edges = boxEdges(size_m);
     const mesh = new Mesh(geometry, material);
