@@ -49,12 +49,28 @@ export type CameraPreset = keyof typeof CAMERA_PRESETS;
 const _m = new Matrix4();
 const _q = new Quaternion();
 
-/** A renderer that multisamples on a GPU only (softwareGl.ts: why); the first context tells which. */
+/** The attributes WebGLRenderer asks for (it keeps alpha on the context), multisampled. */
+const CONTEXT_ATTRIBUTES: WebGLContextAttributes = {
+  alpha: true,
+  depth: true,
+  stencil: false,
+  antialias: true,
+  premultipliedAlpha: true,
+  preserveDrawingBuffer: false,
+  powerPreference: 'default',
+  failIfMajorPerformanceCaveat: false,
+};
+
+/**
+ * A renderer that multisamples on a GPU only (softwareGl.ts: why). A bare multisampled context
+ * tells which: on a GPU the renderer takes it over, on a software rasteriser it is dropped for
+ * one without, before three.js has set up anything on it (its set-up is the dear part).
+ */
 function makeRenderer(): WebGLRenderer {
-  const renderer = new WebGLRenderer({ antialias: true });
-  if (!isSoftwareRenderer(rendererName(renderer.getContext()))) return renderer;
-  renderer.dispose();
-  renderer.forceContextLoss();
+  const canvas = document.createElement('canvas');
+  const gl = canvas.getContext('webgl2', CONTEXT_ATTRIBUTES);
+  if (gl && !isSoftwareRenderer(rendererName(gl))) return new WebGLRenderer({ canvas, context: gl, antialias: true });
+  gl?.getExtension('WEBGL_lose_context')?.loseContext();
   return new WebGLRenderer({ antialias: false });
 }
 
