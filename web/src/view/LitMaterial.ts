@@ -2,16 +2,24 @@ import { Color, ShaderMaterial, Vector3, type ColorRepresentation } from 'three'
 
 /**
  * The attitude scene's lights, in world coordinates: a hemisphere (sky from +Y, ground below)
- * and one sun at SUN_POSITION aimed at the origin. Colours are linear and include the intensity,
- * as three.js hands a HemisphereLight(0xffffff, 0x9aa3ad, 2) and a DirectionalLight(0xffffff, 2)
- * to its shaders.
+ * and one sun aimed at the origin. As three.js lights they would be
+ * HemisphereLight(sky, ground, hemiIntensity) and DirectionalLight(sun, sunIntensity) at sunPosition.
  */
-const SKY = new Color(0xffffff).multiplyScalar(2.0);
-const GROUND = new Color(0x9aa3ad).multiplyScalar(2.0);
+export const SCENE_LIGHTS = {
+  sky: 0xffffff,
+  ground: 0x9aa3ad,
+  hemiIntensity: 2.0,
+  sun: 0xffffff,
+  sunIntensity: 2.0,
+  sunPosition: [1.2, 2.4, 1.8],
+} as const;
+
+// linear colours times intensity, and unit directions: what three.js hands its shaders
+const SKY = new Color(SCENE_LIGHTS.sky).multiplyScalar(SCENE_LIGHTS.hemiIntensity);
+const GROUND = new Color(SCENE_LIGHTS.ground).multiplyScalar(SCENE_LIGHTS.hemiIntensity);
 const UP = new Vector3(0, 1, 0);
-const SUN = new Color(0xffffff).multiplyScalar(2.0);
-const SUN_POSITION = new Vector3(1.2, 2.4, 1.8);
-const SUN_DIRECTION = SUN_POSITION.clone().normalize();
+const SUN = new Color(SCENE_LIGHTS.sun).multiplyScalar(SCENE_LIGHTS.sunIntensity);
+const SUN_DIRECTION = new Vector3(...SCENE_LIGHTS.sunPosition).normalize();
 
 // The same light for every material: one set of uniform objects, shared.
 const LIGHTS = {
