@@ -215,6 +215,22 @@ const hostile = [
   { name: 'future version', make: (f: string) => `v9${f.slice(2)}`, why: 'a link from a newer Pitatto says so instead of failing oddly' },
 ];
 
+test('on a phone, a share link shows its 3D view on the first screen', async ({ browser }) => {
+  // at 390 x 844 the source controls, leg sizes, recording row and replay bar would fill it
+  const context = await browser.newContext({ viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
+  const page = await context.newPage();
+  const errors = watchErrors(page);
+  await openLink(page, clip.fragment);
+  await waitForReplay(page);
+  await expect(page.locator('#viewport canvas')).toBeInViewport({ ratio: 0.9 });
+  // and it stays there once the parts loaded after the first frame have grown the page above it
+  await expect(page.locator('#replay-save')).toBeVisible();
+  await framesPass(page, 30);
+  await expect(page.locator('#viewport canvas')).toBeInViewport({ ratio: 0.9 });
+  expect(errors).toEqual([]);
+  await context.close();
+});
+
 test('hostile share links show an error and leave the library as it was', async ({ browser }) => {
   test.setTimeout(90_000);
   const context = await freshContext(browser);

@@ -38,6 +38,9 @@ export async function openShareHash(hash: string, host: ShareOpenHost, decoded?:
     return true;
   }
   const { session } = opening;
+  // whoever opens a link came to see it: on a phone the 3D view goes first, above the source
+  // controls and the replay bar (style.css, body.link-replay), before its first frame is drawn
+  document.body.classList.add('link-replay');
   if (host.play) {
     await host.open(session, true);
     await firstFrame();
