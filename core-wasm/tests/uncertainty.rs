@@ -143,9 +143,7 @@ fn sigma_covers_the_actual_error_on_simulated_recordings() {
         (simulate(40.0, &rest_then_wave(3.0), 0.1, NO_CLIP), 0..4000, "vigorous waving"),
         (simulate(40.0, &|t| Some(wave(t)), 0.02, NO_CLIP), 0..4000, "waving from the first sample, no rest"),
         (simulate(40.0, &rest_then_wave(3.0), 0.02, 1.5), 0..4000, "a clipped gyro"),
-        // only up to 5 s after the gap: later the filter's gain estimate, pushed by the first update after the
-        // gap, makes errors of 1-3 deg that this model does not know of (a filter defect, see the report)
-        (gap.clone(), 0..2500, "a 2 s gap, up to 5 s after it"),
+        (gap.clone(), 0..3800, "a 2 s gap: levelled again after it, and the rest of the recording"),
         (gap, 2000..2004, "the samples after a gap, before the first update: the attitude held across it"),
         (simulate(40.0, &|t| Some(wave(t)), 0.1, NO_CLIP), 0..300, "levelled from one sample of vigorous motion"),
     ] {

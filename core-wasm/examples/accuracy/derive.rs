@@ -66,7 +66,10 @@ fn sim_trial(sim: &str, scenario: &str, seed: u32) -> Result<Trial, String> {
         .output()
         .map_err(|e| format!("cannot run {sim}: {e}"))?;
     if !out.status.success() {
-        return Err(format!("{sim} --scenario {scenario} --seed {seed} failed: {}", String::from_utf8_lossy(&out.stderr)));
+        return Err(format!(
+            "{sim} --scenario {scenario} --seed {seed} failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
     }
     let text = String::from_utf8(out.stdout).map_err(|e| e.to_string())?;
     let mut tr = Trial { name: String::new(), t: vec![], samples: vec![], qref: vec![], moving: vec![] };

@@ -79,6 +79,15 @@ pub(super) fn kalman(p: &Params, c: &Coefficients, st: &mut State) {
             pm[i][i] += p.gain_walk * p.gain_walk * t;
         }
     }
+    if six.settle_s > 0.0 {
+        // levelling again after a gap: what the attitude error does now says nothing of the bias or the gain
+        for i in 0..B {
+            for j in B..m {
+                pm[i][j] = 0.0;
+                pm[j][i] = 0.0;
+            }
+        }
+    }
     let mut x = [0.0; N];
     // gravity update: y = (n_y, -n_x) measures (phi_x, phi_y)
     let ln = norm(six.lp);

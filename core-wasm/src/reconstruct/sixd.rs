@@ -1,7 +1,7 @@
 //! The 6d filter's per-sample part: its state, levelling, the corrected Rodrigues step, the Jacobians of the
 //! horizontal attitude error accumulated over one update block, and the two accelerometer low-passes.
 
-use super::kalman::{kalman, B, N, S};
+use super::kalman::{kalman, B, N, PSI, S};
 use super::{Coefficients, Params, Sample, State};
 use crate::attitude::{tilt_to_vertical, Vec3, E123};
 
@@ -32,6 +32,10 @@ pub(super) struct SixD {
     /// every tilt correction the public attitude has had, composed (reference frame): the attitude is `turn` times
     /// the gyro alone's (with the learned bias and gain), which the offline smoother needs
     pub(super) turn: E123,
+    /// time left after a gap while levelling again: the updates then correct the attitude only, s
+    pub(super) settle_s: f64,
+    /// time since the low-passes restarted at a gap, s (infinite before any gap)
+    pub(super) since_gap_s: f64,
 }
 
 impl SixD {
@@ -56,6 +60,8 @@ impl SixD {
             rest_s: 0.0,
             rest_open: false,
             turn: E123::IDENTITY,
+            settle_s: 0.0,
+            since_gap_s: f64::INFINITY,
         };
         for i in 0..B {
             for j in 0..B {
@@ -85,6 +91,13 @@ impl SixD {
 /// and run the Kalman update when the block is full. `rest_upd`: this sample's gyro may update the bias; at the first
 /// such sample of a rest, the whole quiet stretch so far does (the samples before the rest was declared), so that
 /// the bias about the vertical, which motion may never show, is as good as the gyro-only modes' rest mean.
+/// Inclination variance (rad^2) after a gap, levelled from one moving sample: its dynamic acceleration's tilt, up to
+/// about 18 deg (1 sigma), as the gap's held-attitude variance always was.
+const GAP_INCLINATION_VAR: f64 = 0.1;
+/// After a gap, the updates correct the attitude alone for this many low-pass time constants (the re-levelling's
+/// error has decayed to 5 % by then): while it decays, its correlation with the motion would read as a gyro gain.
+const GAP_SETTLE_TAUS: f64 = 3.0;
+
 #[inline]
 pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample, dt: f64, gap: bool, rest_upd: bool) {
     let six = &mut st.six;
@@ -97,12 +110,34 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
         six.out_lp2 = six.lp;
     }
     if gap {
-        // unknown motion during the gap: hold, forget the low-pass, open the inclination covariance
+        // unknown motion during the gap: the held attitude may be far off. Level it again from this sample (the
+        // smallest turn, so heading stays as held), restart the low-passes there, and open the inclination
+        // covariance with no correlation to the bias and gain: the error now comes from this one sample's dynamic
+        // acceleration, not from anything the gyro did, so the updates that remove it must not move what the
+        // filter learned before the gap.
+        let r = tilt_to_vertical(six.kf_att.rotate(s.acc_m_s2));
+        six.kf_att.rotate_in_reference(r);
+        let r = tilt_to_vertical(st.attitude.rotate(s.acc_m_s2));
+        st.attitude.rotate_in_reference(r);
+        six.turn.rotate_in_reference(r);
+        six.turn.orthonormalise();
         six.lp = six.kf_att.rotate(s.acc_m_s2);
         six.out_lp = st.attitude.rotate(s.acc_m_s2);
         six.out_lp2 = six.out_lp;
-        six.p[0][0] += 0.1;
-        six.p[1][1] += 0.1;
+        for i in 0..PSI + 2 {
+            for j in 0..N {
+                six.p[i][j] = 0.0;
+                six.p[j][i] = 0.0;
+            }
+        }
+        // the low-pass restarts at this sample, so it sees the same error: psi = phi, fully correlated
+        for r in 0..2 {
+            for (i, j) in [(r, r), (r, PSI + r), (PSI + r, r), (PSI + r, PSI + r)] {
+                six.p[i][j] = GAP_INCLINATION_VAR;
+            }
+        }
+        six.settle_s = GAP_SETTLE_TAUS * p.acc_tau_s;
+        six.since_gap_s = 0.0;
         return;
     }
     if dt <= 0.0 {
@@ -122,8 +157,12 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
     st.attitude.orthonormalise();
     // Jacobians of the horizontal attitude error w.r.t. bias and gain errors, accumulated over the block; the
     // low-passed gravity sees the error through the same first-order low-pass
+    // after a gap each low-pass is the running mean of what came since, until its own memory is shorter: a
+    // restart from one moving sample would otherwise hold that sample's dynamic acceleration for several tau
+    six.since_gap_s += dt;
+    let fresh = dt / six.since_gap_s;
     let e = &six.kf_att.e;
-    let k = 1.0 - (-dt / p.acc_tau_s).exp();
+    let k = (1.0 - (-dt / p.acc_tau_s).exp()).max(fresh);
     for r in 0..2 {
         let a = [e[0][r], e[1][r], e[2][r]]; // row r of E
         let t = &mut six.tft[r];
@@ -152,7 +191,7 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
     }
     if p.out_tau_s > 0.0 {
         let ao = st.attitude.rotate(s.acc_m_s2);
-        let ko = 1.0 - (-dt / p.out_tau_s).exp();
+        let ko = (1.0 - (-dt / p.out_tau_s).exp()).max(fresh);
         for i in 0..3 {
             six.out_lp[i] += ko * (ao[i] - six.out_lp[i]);
             six.out_lp2[i] += ko * (six.out_lp[i] - six.out_lp2[i]);
@@ -181,6 +220,7 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
         six.rest_open = false;
     }
     six.block_s += dt;
+    six.settle_s -= dt;
     if six.block_s >= p.update_period_s {
         kalman(p, c, st);
     }
