@@ -487,3 +487,44 @@ fn batch_flags_equal_step_flags() {
         }
     }
 }
+
+#[test]
+fn six_d_rest_bias_leaves_out_a_motions_onset() {
+    // still 3 s, then the motion's first samples turn slower than the rest thresholds (2 deg/s) before it turns fast;
+    // the detector still calls those samples rest, so the bias must not take them: 6d's bias just after the rest is
+    // the still samples' mean, and heading (which no later motion corrects) keeps no trace of the onset
+    let bias = [0.3f64.to_radians(), -0.2f64.to_radians(), 0.1f64.to_radians()];
+    // (onset rate about z deg/s, onset samples, why)
+    let cases = [
+        (0.0f64, 0, "a clean rest end: the bias is the still samples' mean"),
+        (1.5, 3, "three samples of onset at 1.5 deg/s, under the thresholds"),
+        (1.2, 4, "four samples (one update period) of onset at 1.2 deg/s, straddling an update"),
+    ];
+    for (onset_dps, n_onset, why) in cases {
+        let t_on = 3.0 + n_onset as f64 / 100.0;
+        let rate = move |t: f64| {
+            if t <= 3.0 {
+                [0.0; 3]
+            } else if t <= t_on {
+                [0.0, 0.0, onset_dps.to_radians()]
+            } else {
+                [1.0, 0.3, 0.2]
+            }
+        };
+        let (s, _) = simulate(100.0, 3.5, rate, bias, [0.0; 3], 0.0, 11);
+        let mut r = Reconstructor::new(Params { mode: Mode::SixD, bias: BiasMode::Auto, ..Params::default() });
+        let mut end = None;
+        for (k, x) in s.iter().enumerate() {
+            let f = r.step(x).unwrap();
+            if end.is_none() && k > 200 && f & FLAG_REST == 0 {
+                end = Some(k);
+            }
+            if end.is_some_and(|e| k == e + 8) {
+                break;
+            }
+        }
+        let b = r.state().bias_rad_s;
+        let err_dps = (b[2] - bias[2]).abs().to_degrees();
+        assert!(err_dps < 0.002, "{why}: z bias off by {err_dps:.4} deg/s just after the rest");
+    }
+}

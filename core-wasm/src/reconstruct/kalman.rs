@@ -89,14 +89,17 @@ pub(super) fn kalman(p: &Params, c: &Coefficients, st: &mut State) {
         let rv = c.acc_var + dev * dev;
         update(pm, &mut x, m, PSI, 2, &y, rv);
     }
-    if six.rest_n > 0 {
-        let nn = six.rest_n as f64;
+    // the mean gyro at rest, one block late: the block before counts only if the rest lasted through this one
+    let (sum, n, rest_s, block_s) = six.held;
+    if six.rest_open && n > 0 {
+        let nn = n as f64;
         let b = st.bias_rad_s;
-        let y = [six.rest_sum[0] / nn - b[0], six.rest_sum[1] / nn - b[1], six.rest_sum[2] / nn - b[2]];
+        let y = [sum[0] / nn - b[0], sum[1] / nn - b[1], sum[2] / nn - b[2]];
         // rest_var is for one block's samples; a longer stretch (a rest's first update) weighs more
-        let rv = if six.rest_s > six.block_s { c.rest_var * six.block_s / six.rest_s } else { c.rest_var };
+        let rv = if rest_s > block_s { c.rest_var * block_s / rest_s } else { c.rest_var };
         update(pm, &mut x, m, B, 3, &y, rv);
     }
+    six.held = if six.rest_open { (six.rest_sum, six.rest_n, six.rest_s, six.block_s) } else { ([0.0; 3], 0, 0.0, 0.0) };
     // apply the error state
     six.kf_att.rotate_in_reference([x[0], x[1], 0.0]);
     if p.out_tau_s > 0.0 {

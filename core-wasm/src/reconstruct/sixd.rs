@@ -29,6 +29,10 @@ pub(super) struct SixD {
     pub(super) rest_s: f64,
     /// the current rest's earlier samples have been handed to the filter
     pub(super) rest_open: bool,
+    /// the block before's rest evidence (sum, samples, time, block time), held back until the rest outlasts it: a
+    /// motion's onset stays under the rest thresholds for a moment, so the last quiet samples are not yet known to be
+    /// still
+    pub(super) held: ([f64; 3], u32, f64, f64),
     /// every tilt correction the public attitude has had, composed (reference frame): the attitude is `turn` times
     /// the gyro alone's (with the learned bias and gain), which the offline smoother needs
     pub(super) turn: E123,
@@ -55,6 +59,7 @@ impl SixD {
             rest_n: 0,
             rest_s: 0.0,
             rest_open: false,
+            held: ([0.0; 3], 0, 0.0, 0.0),
             turn: E123::IDENTITY,
         };
         for i in 0..B {
@@ -103,6 +108,7 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
         six.out_lp2 = six.out_lp;
         six.p[0][0] += 0.1;
         six.p[1][1] += 0.1;
+        six.held.1 = 0; // the rest it belonged to cannot span the gap
         return;
     }
     if dt <= 0.0 {
