@@ -11,6 +11,7 @@
 //! sample by which every method's step centres a rate before its sample (lag.rs).
 //! After it, the gyro against each lag-aligned reference (gyrofit.rs): a 3x3 fit, the reference mount's bending under
 //! load, and a third scoring of the same estimates against the aligned reference with that bending taken off.
+//! Last of all, on the virtual waves, the learned bias and gain against the bias the sim's truth implies (truebias.rs).
 //!
 //! Metrics, per trial and as means over trials:
 //! - W10, W60: registration instants every 1 s from the first moving sample while moving (reference valid at both
@@ -33,6 +34,7 @@ use std::io::Read;
 mod derive;
 mod gyrofit;
 mod lag;
+mod truebias;
 
 pub struct Trial {
     pub name: String,
@@ -467,6 +469,9 @@ fn main() {
             print_set(&format!("{title}, aligned, the mount's bending taken off"), unbent, modes, per, false, false);
         }
     }
+    for (title, set) in derived.iter().filter(|(title, _)| title.starts_with("virtual sensor: wave")) {
+        truebias::section(title, set, &base);
+    }
 }
 
 /// The gyro's disagreement with each trial's (aligned) reference as a 3x3 matrix, and the reference mount's bending
@@ -598,6 +603,10 @@ fn aligned_section(
     }
 }
 
+/// Waves scored (seeds 1..=WAVES). Their heading over 60 s is mostly the bias's random walk, which differs by ~1 deg
+/// between seeds: a mean over 8 has a standard error (~0.15 deg) larger than the differences between methods.
+const WAVES: u32 = 40;
+
 /// The recordings of derive.rs, by set: BROAD cut in motion, BROAD without its later rests, the long walks, the waves.
 fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)> {
     let cuts: Vec<Trial> = trials.iter().filter_map(derive::cut_in_motion).collect();
@@ -615,7 +624,7 @@ fn derived_sets(trials: &[Trial], sim: Option<&str>) -> Vec<(String, Vec<Trial>)
                 }
                 Err(e) => eprintln!("[accuracy] long walks skipped: {e}"),
             }
-            match (1..=8).map(|seed| derive::wave(path, seed)).collect::<Result<Vec<Trial>, String>>() {
+            match (1..=WAVES).map(|seed| derive::wave(path, seed)).collect::<Result<Vec<Trial>, String>>() {
                 Ok(w) => sets.push((
                     "virtual sensor: wave, a stick waved with no rest after its first 3 s, ending mid-swing".into(),
                     w,

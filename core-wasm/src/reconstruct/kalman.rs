@@ -99,7 +99,8 @@ pub(super) fn kalman(p: &Params, c: &Coefficients, st: &mut State) {
         let rv = if rest_s > block_s { c.rest_var * block_s / rest_s } else { c.rest_var };
         update(pm, &mut x, m, B, 3, &y, rv);
     }
-    six.held = if six.rest_open { (six.rest_sum, six.rest_n, six.rest_s, six.block_s) } else { ([0.0; 3], 0, 0.0, 0.0) };
+    six.held =
+        if six.rest_open { (six.rest_sum, six.rest_n, six.rest_s, six.block_s) } else { ([0.0; 3], 0, 0.0, 0.0) };
     // apply the error state
     six.kf_att.rotate_in_reference([x[0], x[1], 0.0]);
     if p.out_tau_s > 0.0 {
