@@ -3,6 +3,7 @@
 // the first sample so both series share the boot frame. One request at a time; the page
 // terminates the worker to cancel.
 import { loadCore, reconstruct, RECORD_STRIDE, type ReconstructMode } from '../../gyro/index.ts';
+import { strictlyIncreasing } from './coreTime.ts';
 
 /** main -> worker */
 export interface OfflineRequest {
@@ -22,9 +23,6 @@ export type OfflineReply =
   | { type: 'done'; e123: Float32Array; mode: ReconstructMode }
   | { type: 'error'; message: string };
 
-/** The smallest time step given to the core where the session's clock stood still or went back, s. */
-const MIN_DT_S = 1e-6;
-
 interface WorkerScope {
   onmessage: ((ev: MessageEvent<OfflineRequest>) => void) | null;
   postMessage(message: OfflineReply, transfer: Transferable[]): void;
@@ -37,12 +35,7 @@ scope.onmessage = async (ev: MessageEvent<OfflineRequest>) => {
   try {
     await loadCore(r.wasmUrl);
     const n = r.t_s.length;
-    // the core wants strictly increasing time: a repeated or backward stamp becomes a 1 µs step
-    const time = new Float64Array(n);
-    for (let i = 0; i < n; i++) {
-      const dt = i === 0 ? 0 : r.t_s[i] - r.t_s[i - 1];
-      time[i] = i === 0 ? r.t_s[0] : time[i - 1] + (dt > MIN_DT_S ? dt : MIN_DT_S);
-    }
+    const time = strictlyIncreasing(r.t_s);
     const gyro = Float64Array.from(r.gyro_rad_s);
     let accel = r.accel_m_s2 ? Float64Array.from(r.accel_m_s2) : null;
     let mode: ReconstructMode = accel ? '6d' : 'gyro';

@@ -2,6 +2,7 @@
 // off the UI thread (ReplayUncertainty.ts starts it once the offline reconstruction is ready, so
 // it never competes with the first frame). One request at a time; the page terminates it to cancel.
 import { GAP_MAX_S, loadCore, reconstructUncertainty, UNCERTAINTY_STRIDE } from '../../gyro/index.ts';
+import { strictlyIncreasing } from './coreTime.ts';
 
 /** main -> worker */
 export interface UncertaintyRequest {
@@ -18,9 +19,6 @@ export type UncertaintyReply =
   | { type: 'done'; inclination_deg: Float32Array; gaps: number[] }
   | { type: 'error'; message: string };
 
-/** The smallest time step given to the core where the session's clock stood still or went back, s (as offlineWorker.ts). */
-const MIN_DT_S = 1e-6;
-
 interface WorkerScope {
   onmessage: ((ev: MessageEvent<UncertaintyRequest>) => void) | null;
   postMessage(message: UncertaintyReply, transfer: Transferable[]): void;
@@ -33,13 +31,9 @@ scope.onmessage = async (ev: MessageEvent<UncertaintyRequest>) => {
   try {
     await loadCore(r.wasmUrl);
     const n = r.t_s.length;
-    const time = new Float64Array(n);
+    const time = strictlyIncreasing(r.t_s);
     const gaps: number[] = [];
-    for (let i = 0; i < n; i++) {
-      const dt = i === 0 ? 0 : r.t_s[i] - r.t_s[i - 1];
-      time[i] = i === 0 ? r.t_s[0] : time[i - 1] + (dt > MIN_DT_S ? dt : MIN_DT_S);
-      if (dt > GAP_MAX_S) gaps.push(i);
-    }
+    for (let i = 1; i < n; i++) if (r.t_s[i] - r.t_s[i - 1] > GAP_MAX_S) gaps.push(i);
     const u = reconstructUncertainty(time, Float64Array.from(r.gyro_rad_s), Float64Array.from(r.accel_m_s2), 'offline');
     const out = new Float32Array(n);
     for (let i = 0; i < n; i++) out[i] = u[i * UNCERTAINTY_STRIDE];
