@@ -227,6 +227,15 @@ test('on a phone, a share link shows its 3D view on the first screen', async ({ 
   await expect(page.locator('#replay-save')).toBeVisible();
   await framesPass(page, 30);
   await expect(page.locator('#viewport canvas')).toBeInViewport({ ratio: 0.9 });
+  // a live source takes the page's own layout back: the source controls above the view again
+  await page.locator('#source-kind').selectOption('demo');
+  await page.locator('#connect').click();
+  await expect(page.locator('#connection')).toHaveAttribute('data-state', 'connected');
+  const order = await page.evaluate(() => {
+    const y = (sel: string) => document.querySelector(sel)!.getBoundingClientRect().top;
+    return { controls: y('section.controls'), view: y('#viewport') };
+  });
+  expect(order.controls, 'the source controls are above the 3D view').toBeLessThan(order.view);
   expect(errors).toEqual([]);
   await context.close();
 });

@@ -188,8 +188,9 @@ export class PitattoApp implements RoomPage {
   private wireLive(): void {
     const live = this.live;
     live.on('state', (s) => {
-      // a replay stops at once (no await), so a chooser still opens from this click
-      if (s.phase === 'connecting') (this.replayUi ?? this.replay.controller).close();
+      // a replay stops at once (no await), so a chooser still opens from this click; a live source
+      // takes the page's own layout back from a share link's (style.css, body.link-replay)
+      if (s.phase === 'connecting') (this.replayUi ?? this.replay.controller).close(), document.body.classList.remove('link-replay');
       else if (s.phase === 'connected') this.beginSession(s.link.kind, s.reconnect);
     });
     live.on('sample', (s) => this.view.show(this.shown.shown(s), live.chunkArrivedAt_ms));
