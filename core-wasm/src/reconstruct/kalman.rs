@@ -30,6 +30,7 @@ pub(super) fn kalman(p: &Params, c: &Coefficients, st: &mut State) {
             tm[PSI + r][B + j] = six.tpt[r][j];
         }
     }
+    let settling = six.settling(p);
     let pm = &mut six.p;
     // P <- T P T^T; only rows/columns 0..B of T differ from the identity
     let mut tp = [[0.0; N]; B];
@@ -79,7 +80,7 @@ pub(super) fn kalman(p: &Params, c: &Coefficients, st: &mut State) {
             pm[i][i] += p.gain_walk * p.gain_walk * t;
         }
     }
-    if six.settle_s > 0.0 {
+    if settling {
         // levelling again after a gap: what the attitude error does now says nothing of the bias or the gain
         for i in 0..B {
             for j in B..m {

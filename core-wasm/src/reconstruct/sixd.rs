@@ -36,14 +36,17 @@ pub(super) struct SixD {
     /// every tilt correction the public attitude has had, composed (reference frame): the attitude is `turn` times
     /// the gyro alone's (with the learned bias and gain), which the offline smoother needs
     pub(super) turn: E123,
-    /// time left after a gap while levelling again: the updates then correct the attitude only, s
-    pub(super) settle_s: f64,
     /// time since the low-passes restarted at a gap, s (infinite before any gap)
     pub(super) since_gap_s: f64,
 }
 
 impl SixD {
     /// The start state: not yet levelled, covariance at its priors.
+    /// Levelling again after a gap: for GAP_SETTLE_TAUS low-pass time constants the updates correct the attitude alone.
+    pub(super) fn settling(&self, p: &Params) -> bool {
+        self.since_gap_s < GAP_SETTLE_TAUS * p.acc_tau_s
+    }
+
     pub(super) fn new(p: &Params) -> Self {
         let mut six = SixD {
             levelled: false,
@@ -65,7 +68,6 @@ impl SixD {
             rest_open: false,
             held: ([0.0; 3], 0, 0.0, 0.0),
             turn: E123::IDENTITY,
-            settle_s: 0.0,
             since_gap_s: f64::INFINITY,
         };
         for i in 0..B {
@@ -141,7 +143,6 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
                 six.p[i][j] = GAP_INCLINATION_VAR;
             }
         }
-        six.settle_s = GAP_SETTLE_TAUS * p.acc_tau_s;
         six.since_gap_s = 0.0;
         six.held.1 = 0; // the rest it belonged to cannot span the gap
         return;
@@ -226,7 +227,6 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
         six.rest_open = false;
     }
     six.block_s += dt;
-    six.settle_s -= dt;
     if six.block_s >= p.update_period_s {
         kalman(p, c, st);
     }
