@@ -76,6 +76,13 @@ static void qdot(const double q[4], const double w[3], double out[4])
     for (int i = 0; i < 4; i++) out[i] *= 0.5;
 }
 
+/* The sensor's linear acceleration in the world: its specific force turned to the world, gravity taken off. */
+static void linear_accel(const motion_truth_t *tr, double a[3])
+{
+    qrot(tr->q, tr->accel_m_s2, a);
+    a[2] -= G_M_S2;
+}
+
 /* ---- cases ---------------------------------------------------------------------------------- */
 
 /* Every stride's sagittal swing peak (sensor z) is 3..6 rad/s, over several seeds. */
@@ -292,8 +299,7 @@ static int case_accel_integrates(void)
         motion_truth_t tr;
         motion_at(&m, i * dt, &tr);
         double a[3];
-        qrot(tr.q, tr.accel_m_s2, a);
-        a[2] -= G_M_S2;
+        linear_accel(&tr, a);
         for (int j = 0; j < 3; j++) {
             if (i > 0) {
                 const double v_old = v[j];
@@ -376,8 +382,7 @@ static int case_accel_plausible(void)
         motion_truth_t tr;
         motion_at(&m, t, &tr);
         double a[3];
-        qrot(tr.q, tr.accel_m_s2, a);
-        a[2] -= G_M_S2;
+        linear_accel(&tr, a);
         lin_max = fmax(lin_max, sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]));
     }
     snprintf(detail, sizeof detail, "max linear acceleration %.2f m/s^2", lin_max);
@@ -506,8 +511,7 @@ static int case_wave_never_rests(void)
         const double *w = tr.gyro_rad_s;
         const double rate = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         double a[3];
-        qrot(tr.q, tr.accel_m_s2, a);
-        a[2] -= G_M_S2;
+        linear_accel(&tr, a);
         if (t < 2.99) {
             still_w = fmax(still_w, rate);
             still_a = fmax(still_a, fabs(tr.accel_m_s2[0] - G_M_S2) + fabs(tr.accel_m_s2[1]) + fabs(tr.accel_m_s2[2]));
@@ -546,8 +550,7 @@ static int case_wave_accel_integrates(void)
         motion_truth_t tr;
         motion_at(&m, i * dt, &tr);
         double a[3];
-        qrot(tr.q, tr.accel_m_s2, a);
-        a[2] -= G_M_S2;
+        linear_accel(&tr, a);
         for (int j = 0; j < 3; j++) {
             if (i > 0) v[j] += 0.5 * dt * (a[j] + a_prev[j]);
             a_prev[j] = a[j];
