@@ -72,6 +72,18 @@ export function recording(name: RecordingName): Recording {
   return { name, path, expected };
 }
 
+/**
+ * E123 (column-major: e1 e2 e3 = the rotation's columns) of a unit quaternion w x y z: the specs'
+ * own arithmetic, not the page's, so that they check the page against something it does not share.
+ */
+export function e123OfQuat([w, x, y, z]: number[]): number[] {
+  return [
+    1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
+    2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
+    2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y),
+  ];
+}
+
 /** Largest difference between two equal-length number lists (Infinity if the lengths differ). */
 export function maxAbsDiff(a: readonly number[], b: readonly number[]): number {
   if (a.length !== b.length) return Number.POSITIVE_INFINITY;

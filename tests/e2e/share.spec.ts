@@ -13,7 +13,7 @@ import { sessionToJson } from '../../web/src/gyro/session/json-file.ts';
 import type { Session } from '../../web/src/gyro/session/schema.ts';
 import { loadCoreSync, reconstruct, RECORD_STRIDE } from '../../web/src/gyro/index.ts';
 import { framesPass, watchErrors } from './helpers.ts';
-import { DATA_DIR, REPO_ROOT, SHOTS_DIR } from './recordings.ts';
+import { DATA_DIR, e123OfQuat, REPO_ROOT, SHOTS_DIR } from './recordings.ts';
 
 const SIM = join(REPO_ROOT, 'firmware', 'build', 'pitatto-sim');
 /** The clip: 12 s of the walk with a twist, 100 Hz (1200 frames). */
@@ -34,15 +34,6 @@ interface Clip {
 }
 
 let clip: Clip;
-
-/** E123 (column-major: e1 e2 e3 = the rotation's columns) of a unit quaternion w x y z. */
-function e123OfQuat([w, x, y, z]: number[]): number[] {
-  return [
-    1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
-    2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
-    2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y),
-  ];
-}
 
 /** A^T B for column-major 3x3. */
 function relative(a: number[], b: number[]): number[] {

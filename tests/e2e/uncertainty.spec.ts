@@ -12,7 +12,7 @@ import { sessionToJson } from '../../web/src/gyro/session/json-file.ts';
 import type { Session } from '../../web/src/gyro/session/schema.ts';
 import { loadCoreSync, reconstructUncertainty, uncertainStretches, UNCERTAINTY_STRIDE } from '../../web/src/gyro/index.ts';
 import { watchErrors } from './helpers.ts';
-import { DATA_DIR, REPO_ROOT, SHOTS_DIR } from './recordings.ts';
+import { DATA_DIR, e123OfQuat, REPO_ROOT, SHOTS_DIR } from './recordings.ts';
 
 const SIM = join(REPO_ROOT, 'firmware', 'build', 'pitatto-sim');
 /** The walk: stand 3 s, then walking; the samples in [GAP_FROM_S, GAP_TO_S) are lost. */
@@ -33,15 +33,6 @@ interface Walk {
 }
 
 let walk: Walk;
-
-/** E123 (column-major) of a unit quaternion w x y z. */
-function e123OfQuat([w, x, y, z]: number[]): number[] {
-  return [
-    1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
-    2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
-    2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y),
-  ];
-}
 
 test.beforeAll(() => {
   const r = spawnSync(SIM, ['--scenario', 'walk-normal', '--seconds', String(SECONDS), '--format', 'csv'], { encoding: 'utf8', maxBuffer: 64 * 1024 * 1024 });
