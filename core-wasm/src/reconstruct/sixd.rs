@@ -42,11 +42,6 @@ pub(super) struct SixD {
 
 impl SixD {
     /// The start state: not yet levelled, covariance at its priors.
-    /// Levelling again after a gap: for GAP_SETTLE_TAUS low-pass time constants the updates correct the attitude alone.
-    pub(super) fn settling(&self, p: &Params) -> bool {
-        self.since_gap_s < GAP_SETTLE_TAUS * p.acc_tau_s
-    }
-
     pub(super) fn new(p: &Params) -> Self {
         let mut six = SixD {
             levelled: false,
@@ -92,12 +87,13 @@ impl SixD {
         }
         six
     }
+
+    /// Levelling again after a gap: for GAP_SETTLE_TAUS low-pass time constants the updates correct the attitude alone.
+    pub(super) fn settling(&self, p: &Params) -> bool {
+        self.since_gap_s < GAP_SETTLE_TAUS * p.acc_tau_s
+    }
 }
 
-/// One 6d step: integrate the corrected rate into both attitudes, accumulate the block's Jacobians and low-passes,
-/// and run the Kalman update when the block is full. `rest_upd`: this sample's gyro may update the bias; at the first
-/// such sample of a rest, the whole quiet stretch so far does (the samples before the rest was declared), so that
-/// the bias about the vertical, which motion may never show, is as good as the gyro-only modes' rest mean.
 /// Inclination variance (rad^2) after a gap, levelled from one moving sample: its dynamic acceleration's tilt, up to
 /// about 18 deg (1 sigma), as the gap's held-attitude variance always was.
 const GAP_INCLINATION_VAR: f64 = 0.1;
@@ -105,6 +101,10 @@ const GAP_INCLINATION_VAR: f64 = 0.1;
 /// error has decayed to 5 % by then): while it decays, its correlation with the motion would read as a gyro gain.
 const GAP_SETTLE_TAUS: f64 = 3.0;
 
+/// One 6d step: integrate the corrected rate into both attitudes, accumulate the block's Jacobians and low-passes,
+/// and run the Kalman update when the block is full. `rest_upd`: this sample's gyro may update the bias; at the first
+/// such sample of a rest, the whole quiet stretch so far does (the samples before the rest was declared), so that
+/// the bias about the vertical, which motion may never show, is as good as the gyro-only modes' rest mean.
 #[inline]
 pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample, dt: f64, gap: bool, rest_upd: bool) {
     let six = &mut st.six;
@@ -131,7 +131,7 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
         six.lp = six.kf_att.rotate(s.acc_m_s2);
         six.out_lp = st.attitude.rotate(s.acc_m_s2);
         six.out_lp2 = six.out_lp;
-        for i in 0..PSI + 2 {
+        for i in 0..B {
             for j in 0..N {
                 six.p[i][j] = 0.0;
                 six.p[j][i] = 0.0;
@@ -162,12 +162,12 @@ pub(super) fn six_step(p: &Params, c: &Coefficients, st: &mut State, s: &Sample,
     six.kf_att.orthonormalise();
     st.attitude.rodrigues_step(w, dt, p.rodrigues);
     st.attitude.orthonormalise();
-    // Jacobians of the horizontal attitude error w.r.t. bias and gain errors, accumulated over the block; the
-    // low-passed gravity sees the error through the same first-order low-pass
     // after a gap each low-pass is the running mean of what came since, until its own memory is shorter: a
     // restart from one moving sample would otherwise hold that sample's dynamic acceleration for several tau
     six.since_gap_s += dt;
     let fresh = dt / six.since_gap_s;
+    // Jacobians of the horizontal attitude error w.r.t. bias and gain errors, accumulated over the block; the
+    // low-passed gravity sees the error through the same first-order low-pass
     let e = &six.kf_att.e;
     let k = (1.0 - (-dt / p.acc_tau_s).exp()).max(fresh);
     for r in 0..2 {
